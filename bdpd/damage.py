@@ -97,7 +97,9 @@ class SampledStiffness:
     factor: np.ndarray
 
     def __post_init__(self) -> None:
-        x = _checks.increasing("stiffness x", _checks.finite_array("stiffness x", self.x))
+        x = _checks.increasing(
+            "stiffness x", _checks.finite_array("stiffness x", self.x)
+        )
         f = _checks.finite_array("stiffness factor", self.factor)
         if f.shape != x.shape:
             raise ValueError(

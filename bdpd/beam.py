@@ -1,0 +1,356 @@
+"""Euler-Bernoulli beam bridge: Hermite-cubic finite elements, simply supported.
+
+Two DOFs per node (vertical displacement w [m], rotation theta = dw/dx [rad]), both
+positive up / anticlockwise; consistent mass; stiffness ``k_e = integral EI(x) N''^T N''
+dx`` with EI(x) evaluated at Gauss points, so a damage taper that does not line up with
+the mesh is integrated, not rounded to whole elements (paper §2 and §5). Pinned at
+x = 0 and x = L (w = 0, rotation free). Self weight is not included: the model gives
+the response to the vehicle only.
+
+Presets are the three bridges of paper Table 2 (E = 35 GPa, rho = 2400 kg m-3).
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse
+
+from bdpd import _checks
+from bdpd.damage import SampledStiffness, SinhaCrack, StiffnessFactor, healthy
+
+YOUNGS_MODULUS = 35e9
+"""E [Pa] of the paper's bridges (parameters.md, reproduces Table 2 f1)."""
+DENSITY = 2400.0
+"""rho [kg m-3] of the paper's bridges."""
+
+
+@dataclass(frozen=True)
+class Section:
+    """A Table 2 bridge section.
+
+    Attributes
+    ----------
+    width, depth : float
+        Deck width B and depth H [m].
+    second_moment : float
+        I [m4] about the horizontal axis.
+    area : float
+        Cross-section area A [m2].
+    frequency : float
+        First natural frequency [Hz] as printed in Table 2 (rounded to 0.01 Hz).
+    """
+
+    width: float
+    depth: float
+    second_moment: float
+    area: float
+    frequency: float
+
+
+TABLE2 = {
+    10.0: Section(
+        width=4.04, depth=0.51, second_moment=0.0434, area=2.04, frequency=8.75
+    ),
+    20.0: Section(
+        width=2.75, depth=0.87, second_moment=0.1518, area=2.40, frequency=3.77
+    ),
+    30.0: Section(
+        width=2.23, depth=1.24, second_moment=0.3534, area=2.76, frequency=2.39
+    ),
+}
+"""Paper Table 2: span L [m] -> section properties."""
+
+_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(4)
+_GAUSS_X = 0.5 * (_GAUSS_X + 1.0)  # on [0, 1]
+_GAUSS_W = 0.5 * _GAUSS_W
+
+
+def table2_section(span: float) -> Section:
+    """Section of the Table 2 bridge of this span, or a ValueError listing the spans."""
+    span = _checks.positive("span", span)
+    for key, section in TABLE2.items():
+        if abs(key - span) < 1e-9:
+            return section
+    raise ValueError(
+        f"span {span:g} m is not a Table 2 bridge ({', '.join(f'{k:g}' for k in TABLE2)}"
+        " m); give second_moment, area and section_depth for any other span"
+    )
+
+
+def hermite_shapes(xi: np.ndarray, h: float) -> np.ndarray:
+    """Hermite cubic shape functions on an element of length ``h`` [m].
+
+    Parameters
+    ----------
+    xi : ndarray
+        Local coordinates in [0, 1].
+    h : float
+        Element length [m].
+
+    Returns
+    -------
+    ndarray, shape (len(xi), 4)
+        N for the DOFs (w_1, theta_1, w_2, theta_2).
+    """
+    xi = np.asarray(xi, dtype=float)
+    return np.stack(
+        [
+            1 - 3 * xi**2 + 2 * xi**3,
+            h * (xi - 2 * xi**2 + xi**3),
+            3 * xi**2 - 2 * xi**3,
+            h * (-(xi**2) + xi**3),
+        ],
+        axis=-1,
+    )
+
+
+def _curvature_shapes(xi: np.ndarray, h: float) -> np.ndarray:
+    """d2N/dx2 of :func:`hermite_shapes` [m-2 for w DOFs, m-1 for rotations]."""
+    xi = np.asarray(xi, dtype=float)
+    return np.stack(
+        [
+            (-6 + 12 * xi) / h**2,
+            (-4 + 6 * xi) / h,
+            (6 - 12 * xi) / h**2,
+            (-2 + 6 * xi) / h,
+        ],
+        axis=-1,
+    )
+
+
+def consistent_mass(mass_per_length: float, h: float) -> np.ndarray:
+    """Consistent element mass matrix (4 x 4) of a uniform beam element [kg, kg m, kg m2]."""
+    return (
+        mass_per_length
+        * h
+        / 420.0
+        * np.array(
+            [
+                [156, 22 * h, 54, -13 * h],
+                [22 * h, 4 * h**2, 13 * h, -3 * h**2],
+                [54, 13 * h, 156, -22 * h],
+                [-13 * h, -3 * h**2, -22 * h, 4 * h**2],
+            ]
+        )
+    )
+
+
+def element_stiffness(ei_at_gauss: np.ndarray, h: float) -> np.ndarray:
+    """Element stiffness matrices for EI sampled at the 4 Gauss points of each element.
+
+    Parameters
+    ----------
+    ei_at_gauss : ndarray, shape (n_elements, 4)
+        Flexural rigidity EI [N m2] at the Gauss points (:data:`_GAUSS_X`).
+    h : float
+        Element length [m].
+
+    Returns
+    -------
+    ndarray, shape (n_elements, 4, 4)
+    """
+    b = _curvature_shapes(_GAUSS_X, h)  # (4 gauss, 4 dof)
+    outer = np.einsum("gi,gj->gij", b, b) * (_GAUSS_W * h)[:, None, None]
+    return np.einsum("eg,gij->eij", ei_at_gauss, outer)
+
+
+@dataclass(frozen=True, eq=False)
+class BeamModel:
+    """Assembled, supported FE model of a simply supported beam bridge.
+
+    Create with :func:`beam_model`. ``stiffness`` and ``mass`` are dense matrices over
+    the free DOFs (the two support translations removed).
+    """
+
+    length: float
+    elements: int
+    youngs_modulus: float
+    density: float
+    second_moment: float
+    area: float
+    section_depth: float
+    width: float | None
+    damage: StiffnessFactor
+    stiffness: np.ndarray = field(repr=False)
+    mass: np.ndarray = field(repr=False)
+    free_dofs: np.ndarray = field(repr=False)
+
+    @property
+    def flexural_rigidity(self) -> float:
+        """Undamaged EI0 [N m2]."""
+        return self.youngs_modulus * self.second_moment
+
+    @property
+    def mass_per_length(self) -> float:
+        """rho A [kg m-1]."""
+        return self.density * self.area
+
+    def interpolation(
+        self, x: np.ndarray, y: float | None = None
+    ) -> scipy.sparse.csr_matrix:
+        """Matrix mapping free DOFs to the displacement at positions ``x`` (paper Eq. 7).
+
+        Row i, transposed, also distributes a unit vertical force at ``x[i]`` to the
+        nodal DOFs (paper Eq. 6). Rows for positions off the bridge are zero.
+
+        Parameters
+        ----------
+        x : array_like
+            Positions [m] from the bridge start.
+        y : None
+            Transverse position; a beam has none, so only None is accepted.
+        """
+        if y is not None:
+            raise ValueError(
+                "a beam bridge has no transverse position: leave track unset"
+            )
+        x = np.atleast_1d(np.asarray(x, dtype=float))
+        n, h = self.elements, self.length / self.elements
+        tol = 1e-9 * self.length
+        on = (x >= -tol) & (x <= self.length + tol)
+        xs = np.clip(x[on], 0.0, self.length)
+        e = np.minimum((xs / h).astype(int), n - 1)
+        xi = xs / h - e
+        vals = hermite_shapes(xi, h)  # (k, 4)
+        dofs = 2 * e[:, None] + np.arange(4)[None, :]
+        # map full DOF numbers to free DOF numbers (-1 for supported ones)
+        full_to_free = -np.ones(2 * (n + 1), dtype=int)
+        full_to_free[self.free_dofs] = np.arange(self.free_dofs.size)
+        cols = full_to_free[dofs]
+        rows = np.broadcast_to(np.flatnonzero(on)[:, None], cols.shape)
+        keep = cols >= 0
+        return scipy.sparse.csr_matrix(
+            (vals[keep], (rows[keep], cols[keep])), shape=(x.size, self.free_dofs.size)
+        )
+
+    def describe(self) -> dict:
+        """JSON-serialisable description of all inputs (SI units)."""
+        return {
+            "model": "beam",
+            "span": self.length,
+            "elements": self.elements,
+            "youngs_modulus": self.youngs_modulus,
+            "density": self.density,
+            "second_moment": self.second_moment,
+            "area": self.area,
+            "section_depth": self.section_depth,
+            "width": self.width,
+            "damage": describe_damage(self.damage),
+        }
+
+
+def describe_damage(damage: StiffnessFactor) -> dict:
+    """JSON-serialisable description of a stiffness-factor field."""
+    if damage is healthy:
+        return {"kind": "none"}
+    if isinstance(damage, SinhaCrack):
+        return {
+            "kind": "sinha_crack",
+            "depth": damage.depth,
+            "position": damage.position,
+            "half_length": damage.half_length,
+        }
+    if isinstance(damage, SampledStiffness):
+        return {
+            "kind": "sampled",
+            "x": damage.x.tolist(),
+            "factor": damage.factor.tolist(),
+        }
+    if hasattr(damage, "describe"):
+        return damage.describe()
+    return {"kind": "callable", "repr": repr(damage)}
+
+
+def beam_model(
+    *,
+    span: float = 10.0,
+    elements: int = 100,
+    damage: StiffnessFactor | None = None,
+    youngs_modulus: float = YOUNGS_MODULUS,
+    density: float = DENSITY,
+    second_moment: float | None = None,
+    area: float | None = None,
+    section_depth: float | None = None,
+) -> BeamModel:
+    """Assemble a simply supported Euler-Bernoulli beam bridge.
+
+    Parameters
+    ----------
+    span : float
+        L [m]. The section defaults to the Table 2 bridge of that span (10, 20, 30 m).
+    elements : int
+        Number of equal elements (paper: 100).
+    damage : callable, optional
+        Stiffness factor EI(x)/EI0, e.g. :func:`bdpd.damage.sinha_crack`; evaluated at
+        4 Gauss points per element. Default: healthy.
+    youngs_modulus, density : float
+        E [Pa] and rho [kg m-3]; defaults 35 GPa and 2400 kg m-3 (Table 2).
+    second_moment, area, section_depth : float, optional
+        I [m4], A [m2] and H [m]; required for spans not in Table 2.
+    """
+    span = _checks.positive("span", span)
+    elements = _checks.positive_int("elements", elements)
+    youngs_modulus = _checks.positive("youngs_modulus", youngs_modulus)
+    density = _checks.positive("density", density)
+    width = None
+    if second_moment is None or area is None or section_depth is None:
+        preset = table2_section(span)
+        second_moment = preset.second_moment if second_moment is None else second_moment
+        area = preset.area if area is None else area
+        section_depth = preset.depth if section_depth is None else section_depth
+        width = preset.width
+    second_moment = _checks.positive("second_moment", second_moment)
+    area = _checks.positive("area", area)
+    section_depth = _checks.positive("section_depth", section_depth)
+    damage = healthy if damage is None else damage
+    if isinstance(damage, SinhaCrack) and not 0 <= damage.position <= span:
+        raise ValueError(
+            f"damage position {damage.position:g} m is outside the span [0, {span:g}] m"
+        )
+
+    h = span / elements
+    x_gauss = (np.arange(elements)[:, None] + _GAUSS_X[None, :]) * h
+    factor = np.asarray(damage(x_gauss), dtype=float)
+    if (
+        factor.shape != x_gauss.shape
+        or not np.all(np.isfinite(factor))
+        or np.any(factor <= 0)
+    ):
+        raise ValueError("the stiffness factor must be finite and > 0 along the span")
+    ke = element_stiffness(youngs_modulus * second_moment * factor, h)
+    me = consistent_mass(density * area, h)
+
+    ndof = 2 * (elements + 1)
+    k = np.zeros((ndof, ndof))
+    m = np.zeros((ndof, ndof))
+    idx = 2 * np.arange(elements)[:, None] + np.arange(4)[None, :]
+    rows = np.repeat(idx, 4, axis=1)
+    cols = np.tile(idx, (1, 4))
+    np.add.at(k, (rows.ravel(), cols.ravel()), ke.reshape(elements, 16).ravel())
+    np.add.at(m, (rows.ravel(), cols.ravel()), np.tile(me.ravel(), elements))
+    free = np.setdiff1d(np.arange(ndof), [0, 2 * elements])
+    return BeamModel(
+        length=span,
+        elements=elements,
+        youngs_modulus=youngs_modulus,
+        density=density,
+        second_moment=second_moment,
+        area=area,
+        section_depth=section_depth,
+        width=width,
+        damage=damage,
+        stiffness=k[np.ix_(free, free)],
+        mass=m[np.ix_(free, free)],
+        free_dofs=free,
+    )
+
+
+def closed_form_frequencies(
+    span: float, flexural_rigidity: float, mass_per_length: float, modes: int = 3
+) -> np.ndarray:
+    """Natural frequencies of a simply supported Euler-Bernoulli beam [Hz].
+
+    ``f_n = (n^2 pi / (2 L^2)) sqrt(EI / (rho A))``.
+    """
+    n = np.arange(1, modes + 1)
+    return n**2 * np.pi / (2 * span**2) * np.sqrt(flexural_rigidity / mass_per_length)

@@ -1,0 +1,319 @@
+"""Command-line interface: ``bdpd frequencies | simulate | diff``.
+
+Errors in the arguments or input files print one line on stderr naming the option and
+exit with status 2; no output file is left behind (outputs are written atomically).
+"""
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Callable, Sequence
+
+import numpy as np
+import xarray as xr
+
+from bdpd import __version__
+from bdpd.damage import SampledStiffness
+from bdpd.dataset import bdpd_dataset
+from bdpd.difference import bdpd, common_grid, indicators
+from bdpd.io import read_columns, write_netcdf
+from bdpd.road import ISO_CLASSES, SampledProfile, SmoothProfile, iso8608_profile
+from bdpd.simulation import beam_bridge, beam_damage, measure
+from bdpd.vbi import SOLVERS, crossing
+
+
+class UsageError(Exception):
+    """A bad argument; the message names the option."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # one line, exit 2 (argparse prints usage too)
+        raise UsageError(f"{self.prog}: error: {message}")
+
+
+def _number(check: Callable[[float], bool], what: str, kind=float):
+    def parse(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+        if isinstance(value, float) and not math.isfinite(value) or not check(value):
+            raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}")
+        return value
+
+    return parse
+
+
+positive = _number(lambda v: v > 0, "a number > 0")
+non_negative = _number(lambda v: v >= 0, "a number >= 0")
+fraction = _number(lambda v: 0 <= v <= 1, "a fraction in [0, 1]")
+depth = _number(lambda v: 0 <= v < 1, "a depth fraction in [0, 1)")
+positive_int = _number(lambda v: v >= 1, "a whole number >= 1", int)
+
+
+def _add_bridge_options(p: argparse.ArgumentParser) -> None:
+    g = p.add_argument_group("bridge")
+    g.add_argument(
+        "--span",
+        type=positive,
+        default=10.0,
+        help="span L [m]: a Table 2 bridge (10, 20, 30); default 10",
+    )
+    g.add_argument(
+        "--elements",
+        type=positive_int,
+        default=100,
+        help="number of beam elements (default 100)",
+    )
+    g.add_argument(
+        "--damping-ratio",
+        type=_number(lambda v: 0 <= v < 1, "a ratio in [0, 1)"),
+        default=0.03,
+        help="Rayleigh damping ratio on modes 1-2 (default 0.03, unverified)",
+    )
+    g.add_argument(
+        "--damage",
+        type=depth,
+        default=0.0,
+        help="Sinha crack depth as a fraction of H (default 0)",
+    )
+    g.add_argument(
+        "--damage-at",
+        type=fraction,
+        default=0.7,
+        help="crack position as a fraction of the span (default 0.7)",
+    )
+    g.add_argument(
+        "--stiffness-factor-file",
+        metavar="CSV",
+        help="EI(x)/EI0 field, columns x_m,factor (instead of --damage)",
+    )
+
+
+def _bridge(args) -> object:
+    stiffness = None
+    if args.stiffness_factor_file:
+        try:
+            x, f = read_columns(args.stiffness_factor_file, ("x_m", "factor"))
+            stiffness = SampledStiffness(x, f)
+        except ValueError as err:
+            raise UsageError(f"--stiffness-factor-file: {err}") from None
+        if args.damage > 0:
+            raise UsageError("--damage and --stiffness-factor-file are exclusive")
+    try:
+        damage = beam_damage(
+            span=args.span, depth=args.damage, at=args.damage_at, stiffness=stiffness
+        )
+        return beam_bridge(
+            span=args.span,
+            elements=args.elements,
+            damping_ratio=args.damping_ratio,
+            damage=damage,
+        )
+    except ValueError as err:
+        raise UsageError(f"--span/--elements/--damage: {err}") from None
+
+
+def _road(args):
+    if args.road == "smooth":
+        return SmoothProfile()
+    if args.road == "iso":
+        return iso8608_profile(
+            -args.approach - 1.0,
+            args.span + 1.0,
+            road_class=args.road_class,
+            seed=args.seed,
+        )
+    if not args.road_file:
+        raise UsageError("--road file needs --road-file CSV (columns x_m,elevation_m)")
+    try:
+        x, z = read_columns(args.road_file, ("x_m", "elevation_m"))
+        profile = SampledProfile(x, z)
+    except ValueError as err:
+        raise UsageError(f"--road-file: {err}") from None
+    if x[0] > -args.approach or x[-1] < args.span:
+        raise UsageError(
+            f"--road-file: the profile covers x = [{x[0]:g}, {x[-1]:g}] m, "
+            f"the run needs [{-args.approach:g}, {args.span:g}] m"
+        )
+    return profile
+
+
+def cmd_frequencies(args) -> int:
+    bridge = _bridge(args)
+    freqs = bridge.frequencies[: args.modes]
+    if args.json:
+        print(json.dumps({"frequencies_hz": [float(f) for f in freqs]}))
+    else:
+        for i, f in enumerate(freqs, start=1):
+            print(f"mode {i}: {f:.4f} Hz")
+    return 0
+
+
+def cmd_simulate(args) -> int:
+    bridge = _bridge(args)
+    road = _road(args)
+    cross = crossing(bridge, speed=args.speed, approach=args.approach, dt=args.dt)
+    ds = measure(cross, road=road, solver=args.solver, tol=args.tol)
+    write_netcdf(ds, args.output)
+    print(f"wrote {args.output} ({ds.sizes['time']} samples)", file=sys.stderr)
+    return 0
+
+
+def _open(path: str, option: str) -> xr.Dataset:
+    try:
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            ds = ds.load()
+    except (OSError, ValueError) as err:
+        raise UsageError(f"{option}: cannot read {path}: {err}") from None
+    missing = {"apparent_profile", "x"} - set(ds.variables)
+    if missing:
+        raise UsageError(
+            f"{option}: {path} is not a bdpd pass (missing {', '.join(sorted(missing))})"
+        )
+    return ds
+
+
+def cmd_diff(args) -> int:
+    base = _open(args.baseline, "baseline")
+    mon = _open(args.monitoring, "monitoring")
+    span = float(mon.attrs.get("span", np.nan))
+    if (
+        not np.isfinite(span)
+        or abs(span - float(base.attrs.get("span", np.nan))) > 1e-9
+    ):
+        raise UsageError("baseline and monitoring must be passes over the same span")
+    grid = common_grid(span)
+    diff = bdpd(
+        base.x.values,
+        base.apparent_profile.values,
+        mon.x.values,
+        mon.apparent_profile.values,
+        grid=grid,
+    )
+    at = float(mon.attrs.get("damage_position", np.nan))
+    ind = indicators(grid, diff, damage_at=at if np.isfinite(at) else None)
+    true = None
+    if "bridge_displacement" in base and "bridge_displacement" in mon:
+        true = bdpd(
+            base.x.values,
+            base.bridge_displacement.values,
+            mon.x.values,
+            mon.bridge_displacement.values,
+            grid=grid,
+        )
+    ds = bdpd_dataset(
+        grid,
+        diff,
+        ind,
+        true_difference=true,
+        attrs={"baseline": str(args.baseline), "monitoring": str(args.monitoring)},
+    )
+    write_netcdf(ds, args.output)
+    summary = {k: ind[k] for k in ind}
+    if true is not None:
+        summary["bdpd_error"] = float(ds.bdpd_error)
+    print(json.dumps(summary))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="bdpd",
+        description="Drive-by bridge monitoring by Bridge Displacement Profile Difference (Elhattab, Uddin & OBrien 2016).",
+    )
+    parser.add_argument("--version", action="version", version=f"bdpd {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("frequencies", help="natural frequencies of a beam bridge")
+    _add_bridge_options(p)
+    p.add_argument(
+        "--modes",
+        type=positive_int,
+        default=3,
+        help="number of modes to print (default 3)",
+    )
+    p.add_argument(
+        "--json", action="store_true", help='print {"frequencies_hz": [...]}'
+    )
+    p.set_defaults(func=cmd_frequencies)
+
+    p = sub.add_parser("simulate", help="simulate one pass and its apparent profile")
+    _add_bridge_options(p)
+    g = p.add_argument_group("road")
+    g.add_argument(
+        "--road",
+        choices=("smooth", "iso", "file"),
+        default="smooth",
+        help="road profile (default smooth)",
+    )
+    g.add_argument(
+        "--road-class",
+        choices=sorted(ISO_CLASSES),
+        default="A",
+        help="ISO 8608 class for --road iso (default A)",
+    )
+    g.add_argument(
+        "--road-file",
+        metavar="CSV",
+        help="road profile for --road file, columns x_m,elevation_m (x from the bridge start)",
+    )
+    g.add_argument(
+        "--seed",
+        type=_number(lambda v: v >= 0, "a whole number >= 0", int),
+        default=1,
+        help="seed of the ISO road (default 1)",
+    )
+    g = p.add_argument_group("run")
+    g.add_argument(
+        "--speed", type=positive, default=25.0, help="vehicle speed [m/s] (default 25)"
+    )
+    g.add_argument(
+        "--approach",
+        type=non_negative,
+        default=100.0,
+        help="approach length [m] (default 100)",
+    )
+    g.add_argument(
+        "--dt", type=positive, default=0.001, help="time step [s] (default 0.001)"
+    )
+    g.add_argument(
+        "--solver",
+        choices=SOLVERS,
+        default="coupled",
+        help="VBI solver (default coupled)",
+    )
+    g.add_argument(
+        "--tol",
+        type=positive,
+        default=0.01,
+        help="tolerance of the iterative solver (default 0.01)",
+    )
+    p.add_argument("-o", "--output", required=True, help="output netCDF file")
+    p.set_defaults(func=cmd_simulate)
+
+    p = sub.add_parser("diff", help="BDPD of a monitoring pass against a baseline pass")
+    p.add_argument("baseline", help="netCDF of the baseline (healthy) pass")
+    p.add_argument("monitoring", help="netCDF of the monitoring pass")
+    p.add_argument("-o", "--output", required=True, help="output netCDF file")
+    p.set_defaults(func=cmd_diff)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``bdpd`` console script."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        return args.func(args)
+    except UsageError as err:
+        print(str(err).splitlines()[0] if str(err) else "bdpd: error", file=sys.stderr)
+        return 2
+    except ValueError as err:
+        print(f"bdpd: error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,148 @@
+"""Modal analysis of an FE bridge model and Rayleigh damping.
+
+Works on any FE model that provides dense ``stiffness`` and ``mass`` over its free DOFs
+and an ``interpolation(x, y)`` matrix (the beam of :mod:`bdpd.beam`, the plate of
+:mod:`bdpd.plate`). With all modes kept (the default) the modal model is the FE model
+itself, only written in mass-normalised eigenvectors: Newmark integration commutes
+with the modal transformation, so results equal a direct integration of ``M u'' + C u'
++ K u = f`` to round-off. Rayleigh damping ``C = alpha M + beta K`` is diagonal in
+that basis.
+"""
+
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+import scipy.linalg
+import scipy.sparse
+
+from bdpd import _checks
+
+
+class BridgeFE(Protocol):
+    """What the modal analysis and the VBI solvers need from an FE bridge model."""
+
+    length: float
+    stiffness: np.ndarray
+    mass: np.ndarray
+
+    def interpolation(
+        self, x: np.ndarray, y: float | None = None
+    ) -> scipy.sparse.csr_matrix: ...
+
+    def describe(self) -> dict: ...
+
+
+def rayleigh_coefficients(
+    omega1: float, omega2: float, ratio: float
+) -> tuple[float, float]:
+    """Rayleigh coefficients giving damping ``ratio`` at two circular frequencies.
+
+    Returns ``(alpha, beta)`` with ``C = alpha M + beta K`` and modal damping
+    ``zeta(omega) = alpha / (2 omega) + beta omega / 2``, equal to ``ratio`` at
+    ``omega1`` and ``omega2`` [rad s-1].
+    """
+    alpha = 2 * ratio * omega1 * omega2 / (omega1 + omega2)
+    beta = 2 * ratio / (omega1 + omega2)
+    return alpha, beta
+
+
+@dataclass(frozen=True, eq=False)
+class ModalBridge:
+    """A bridge in mass-normalised modal coordinates.
+
+    Attributes
+    ----------
+    fe : BridgeFE
+        The FE model.
+    omega : ndarray (m,)
+        Circular natural frequencies [rad s-1], ascending.
+    shapes : ndarray (n_dof, m)
+        Mass-normalised mode shapes (``shapes.T @ M @ shapes = I``).
+    damping_ratio : float
+        Rayleigh damping ratio fitted on modes 1 and 2.
+    zeta : ndarray (m,)
+        Modal damping ratios implied by the Rayleigh fit.
+    """
+
+    fe: BridgeFE
+    omega: np.ndarray = field(repr=False)
+    shapes: np.ndarray = field(repr=False)
+    damping_ratio: float
+    zeta: np.ndarray = field(repr=False)
+    rayleigh: tuple[float, float]
+
+    @property
+    def length(self) -> float:
+        """Span L [m]."""
+        return self.fe.length
+
+    @property
+    def frequencies(self) -> np.ndarray:
+        """Natural frequencies [Hz] of the kept modes."""
+        return self.omega / (2 * np.pi)
+
+    def path_shapes(self, x: np.ndarray, y: float | None = None) -> np.ndarray:
+        """Mode-shape values at wheel positions ``x`` [m] (rows) for each mode (columns).
+
+        Zero where the wheel is off the bridge.
+        """
+        return np.asarray(self.fe.interpolation(x, y) @ self.shapes)
+
+    def describe(self) -> dict:
+        """JSON-serialisable description (FE model, modes, damping)."""
+        return {
+            **self.fe.describe(),
+            "damping_ratio": self.damping_ratio,
+            "modes": int(self.omega.size),
+        }
+
+
+def modal_bridge(
+    fe: BridgeFE, *, damping_ratio: float = 0.03, modes: int | None = None
+) -> ModalBridge:
+    """Eigen-analysis of ``fe`` and Rayleigh damping fitted on modes 1 and 2.
+
+    Parameters
+    ----------
+    fe : BridgeFE
+        Assembled FE model.
+    damping_ratio : float, optional
+        Damping ratio of modes 1 and 2 (default 0.03, *unverified*: the paper does not
+        state it); 0 gives an undamped bridge.
+    modes : int, optional
+        Number of modes to keep; default all (exact). Fewer modes trade accuracy for
+        speed in the per-pass cost (see the README for the measured effect).
+    """
+    damping_ratio = _checks.in_range("damping_ratio", damping_ratio, 0.0, 1.0)
+    n = fe.stiffness.shape[0]
+    if modes is not None:
+        modes = _checks.positive_int("modes", modes)
+        if modes > n:
+            raise ValueError(
+                f"modes must be <= the number of free DOFs ({n}), got {modes}"
+            )
+    subset = None if modes is None or modes == n else (0, modes - 1)
+    lam, phi = scipy.linalg.eigh(
+        fe.stiffness,
+        fe.mass,
+        subset_by_index=subset,
+        check_finite=False,
+        driver="gvd" if subset is None else "gvx",
+    )
+    if lam[0] <= 0:
+        raise ValueError("the bridge model has a rigid-body mode: check its supports")
+    omega = np.sqrt(lam)
+    if omega.size >= 2:
+        alpha, beta = rayleigh_coefficients(omega[0], omega[1], damping_ratio)
+    else:
+        alpha, beta = 2 * damping_ratio * omega[0], 0.0
+    zeta = alpha / (2 * omega) + beta * omega / 2
+    return ModalBridge(
+        fe=fe,
+        omega=omega,
+        shapes=phi,
+        damping_ratio=damping_ratio,
+        zeta=zeta,
+        rayleigh=(float(alpha), float(beta)),
+    )

@@ -1,0 +1,378 @@
+"""Vehicle-bridge interaction: one pass of the quarter car over the approach and span.
+
+The run (paper §5): the wheel starts ``approach`` metres before the bridge in static
+equilibrium on the road with zero vertical velocity, drives at constant ``speed`` and
+the run ends when the wheel leaves the bridge. On the approach the vehicle rides the
+rigid road; on the bridge the contact point follows ``p = r + w_b``.
+
+Two solvers of the same Newmark-discretised equations (average acceleration for the
+vehicle and the bridge):
+
+``iterative``
+    The paper's scheme (§3, Fig. 3): start with ``w_b = 0``; solve the vehicle for the
+    whole history; contact force (Eq. 6, here ``F = -W + k_s (u_s - r - w_b)``, equal
+    to Eq. 6 at every step because the vehicle is in equilibrium); solve the bridge for
+    the whole history; new ``w_b`` under the wheel (Eq. 7); repeat until
+    ``max |w_new - w_old| <= tol * max |w_new|`` (a stricter form of the paper's 1 %
+    test on the maximum displacement). A last vehicle solve on the final ``w_b`` makes
+    the reported vehicle response consistent with the reported bridge displacement.
+``coupled``
+    Vehicle and bridge solved together at each step (exact, no iteration): the
+    monolithic Newmark solution, to which ``iterative`` converges.
+
+The bridge enters through its influence matrix ``G`` on the crossing: ``w_b[k] =
+sum_i G[k, i] F[i]``, with ``G[k, i] = sum_j phi_j(x_k) h_j[k - i] phi_j(x_i)`` built
+from the Newmark impulse response ``h_j`` of every mode (all modes by default, so this
+is the full FE model, not a truncation). ``G`` depends only on the bridge, the speed,
+the time step and the track, so a :class:`Crossing` is built once and reused for any
+number of passes with other roads or vehicles.
+"""
+
+import json
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from bdpd import _checks
+from bdpd.modal import ModalBridge
+from bdpd.newmark import LTIIntegrator, modal_impulse_response
+from bdpd.road import RoadProfile as Profile
+from bdpd.vehicle import QuarterCar
+
+SOLVERS = ("coupled", "iterative")
+
+
+class ConvergenceError(RuntimeError):
+    """The iterative VBI solver did not converge within its iteration limit."""
+
+
+@dataclass(frozen=True, eq=False)
+class Crossing:
+    """Kinematics of a pass and the bridge's influence matrices on it.
+
+    Build with :func:`crossing`. Attributes are read-only arrays.
+    """
+
+    bridge: ModalBridge
+    speed: float
+    approach: float
+    dt: float
+    track: float | None
+    time: np.ndarray = field(repr=False)
+    x: np.ndarray = field(repr=False)
+    first_on_bridge: int
+    influence: np.ndarray = field(repr=False)
+    probe_x: float
+    probe_influence: np.ndarray = field(repr=False)
+
+    @property
+    def steps(self) -> int:
+        """Number of samples of the pass (time steps + 1)."""
+        return self.time.size
+
+    def describe(self) -> dict:
+        """JSON-serialisable description (bridge, kinematics)."""
+        return {
+            "bridge": self.bridge.describe(),
+            "speed": self.speed,
+            "approach": self.approach,
+            "dt": self.dt,
+            "track": self.track,
+            "probe_x": self.probe_x,
+        }
+
+
+def wheel_positions(
+    length: float, *, speed: float, approach: float, dt: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Sample times [s] and wheel positions [m from the bridge start] of a pass.
+
+    Samples ``t_k = k dt`` from the start of the approach until the last sample on the
+    bridge (``x <= L``).
+    """
+    steps = int(np.floor((approach + length) / (speed * dt) + 1e-9))
+    k = np.arange(steps + 1)
+    t = k * dt
+    x = -approach + k * (speed * dt)
+    return t, x
+
+
+def crossing(
+    bridge: ModalBridge,
+    *,
+    speed: float = 25.0,
+    approach: float = 100.0,
+    dt: float = 0.001,
+    track: float | None = None,
+    probe: float | None = None,
+) -> Crossing:
+    """Prepare the passes of a vehicle at ``speed`` over ``bridge``.
+
+    Parameters
+    ----------
+    bridge : ModalBridge
+        Bridge in modal coordinates (:func:`bdpd.modal.modal_bridge`).
+    speed : float
+        Vehicle speed [m s-1] (paper: 25).
+    approach : float
+        Approach length before the bridge [m] (paper: 100); 0 allowed.
+    dt : float
+        Time step [s] (default 1 ms).
+    track : float, optional
+        Transverse wheel position [m] for plate bridges; None for beams.
+    probe : float, optional
+        Position [m] where the bridge displacement history is recorded (default
+        midspan).
+    """
+    speed = _checks.positive("speed", speed)
+    approach = _checks.non_negative("approach", approach)
+    dt = _checks.positive("dt", dt)
+    length = bridge.length
+    probe = (
+        0.5 * length if probe is None else _checks.in_range("probe", probe, 0, length)
+    )
+    t, x = wheel_positions(length, speed=speed, approach=approach, dt=dt)
+    if t.size < 3:
+        raise ValueError("dt is too large: fewer than 3 samples on the pass")
+    tol = 1e-9 * length
+    first = int(np.argmax(x >= -tol))
+    nb = x.size - first
+    if nb < 2:
+        raise ValueError(
+            "dt is too large for the bridge: fewer than 2 samples on the span"
+        )
+    phi = bridge.path_shapes(x[first:], track)  # (nb, m)
+    phi_probe = bridge.path_shapes(np.array([probe]), track)[0]  # (m,)
+    h = modal_impulse_response(bridge.omega, bridge.zeta, dt, nb)  # (nb, m)
+    g = np.zeros((nb, nb))
+    gp = np.zeros((nb, nb))
+    rows = np.arange(nb)
+    for d in range(nb):
+        a = phi[: nb - d] * h[d]
+        g[rows[d:], rows[: nb - d]] = np.einsum("ij,ij->i", phi[d:], a)
+        gp[rows[d:], rows[: nb - d]] = a @ phi_probe
+    return Crossing(
+        bridge=bridge,
+        speed=speed,
+        approach=approach,
+        dt=dt,
+        track=track,
+        time=t,
+        x=x,
+        first_on_bridge=first,
+        influence=g,
+        probe_x=float(probe),
+        probe_influence=gp,
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class PassResult:
+    """Time histories of one pass (SI units, everything positive up).
+
+    ``contact_force`` is the tyre force on the road or bridge (negative: -W at rest);
+    ``bridge_displacement`` is w_b under the wheel (0 on the approach);
+    ``contact_lost`` flags samples where the tyre would be in tension (the linear model
+    carries on, so such a pass is outside its validity).
+    """
+
+    time: np.ndarray
+    x: np.ndarray
+    road_profile: np.ndarray
+    body_displacement: np.ndarray
+    axle_displacement: np.ndarray
+    body_velocity: np.ndarray
+    axle_velocity: np.ndarray
+    body_acceleration: np.ndarray
+    axle_acceleration: np.ndarray
+    bridge_displacement: np.ndarray
+    contact_force: np.ndarray
+    probe_displacement: np.ndarray
+    contact_lost: np.ndarray
+    iterations: int
+    solver: str
+    vehicle: QuarterCar
+    inputs: dict
+
+    @property
+    def initial_state(self) -> tuple[float, float, float, float]:
+        """(u_body, u_axle, v_body, v_axle) at the first sample [m, m s-1]."""
+        return (
+            float(self.body_displacement[0]),
+            float(self.axle_displacement[0]),
+            float(self.body_velocity[0]),
+            float(self.axle_velocity[0]),
+        )
+
+
+def simulate_pass(
+    cross: Crossing,
+    vehicle: QuarterCar,
+    road: Profile,
+    *,
+    solver: str = "coupled",
+    tol: float = 0.01,
+    max_iterations: int = 100,
+) -> PassResult:
+    """Simulate one pass of ``vehicle`` over ``road`` and the bridge of ``cross``.
+
+    Parameters
+    ----------
+    cross : Crossing
+        Bridge and kinematics (:func:`crossing`).
+    vehicle : QuarterCar
+        The (true) vehicle.
+    road : Profile
+        Road elevation along the wheel path, ``road.elevation(x)`` [m], x from the
+        bridge start (negative on the approach).
+    solver : {"coupled", "iterative"}
+        See the module docstring.
+    tol : float
+        Convergence tolerance of ``iterative`` (relative; paper 1 %).
+    max_iterations : int
+        Iteration limit of ``iterative``; exceeding it raises
+        :class:`ConvergenceError`.
+    """
+    if solver not in SOLVERS:
+        raise ValueError(f"solver must be one of {', '.join(SOLVERS)}, got {solver!r}")
+    tol = _checks.positive("tol", tol)
+    max_iterations = _checks.positive_int("max_iterations", max_iterations)
+    r = _checks.finite_array("road elevation", road.elevation(cross.x))
+    if r.shape != cross.x.shape:
+        raise ValueError("road.elevation(x) must return one value per position")
+    m, c, k = vehicle.matrices()
+    ks, weight, dt = vehicle.tyre_stiffness, vehicle.weight, cross.dt
+    integ = LTIIntegrator(m, c, k, dt)
+    u0 = np.array([r[0], r[0]])  # static equilibrium on the road
+    v0 = np.zeros(2)
+    kb = cross.first_on_bridge
+    n = cross.steps
+    w = np.zeros(n)
+    if solver == "coupled":
+        u, v, a, w, iterations = _coupled(cross, vehicle, integ, r, u0, v0)
+    else:
+        iterations = 0
+        while True:
+            f = np.zeros((n, 2))
+            f[:, 1] = ks * (r + w)
+            u, v, a = integ.response(f, u0, v0)
+            force = -weight + ks * (u[:, 1] - r - w)
+            w_new = np.zeros(n)
+            w_new[kb:] = cross.influence @ force[kb:]
+            iterations += 1
+            change = np.max(np.abs(w_new - w))
+            scale = np.max(np.abs(w_new))
+            w = w_new
+            if change <= tol * scale:
+                break
+            if iterations >= max_iterations:
+                raise ConvergenceError(
+                    f"iterative VBI did not converge in {max_iterations} iterations "
+                    f"(last relative change {change / scale:.3g} > tol {tol:g}); "
+                    "raise max_iterations or use solver='coupled'"
+                )
+        f = np.zeros((n, 2))
+        f[:, 1] = ks * (r + w)
+        u, v, a = integ.response(f, u0, v0)
+    force = -weight + ks * (u[:, 1] - r - w)
+    probe = np.zeros(n)
+    probe[kb:] = cross.probe_influence @ force[kb:]
+    lost = force > 0
+    if lost.any():
+        warnings.warn(
+            f"tyre contact lost at {int(lost.sum())} samples (tension in the tyre): "
+            "the linear contact model is outside its validity",
+            RuntimeWarning,
+            stacklevel=2,
+        )
+    inputs = {
+        **cross.describe(),
+        "vehicle": vehicle.describe(),
+        "road": _describe_road(road),
+        "solver": solver,
+        "tol": tol if solver == "iterative" else None,
+    }
+    return PassResult(
+        time=cross.time,
+        x=cross.x,
+        road_profile=r,
+        body_displacement=u[:, 0],
+        axle_displacement=u[:, 1],
+        body_velocity=v[:, 0],
+        axle_velocity=v[:, 1],
+        body_acceleration=a[:, 0],
+        axle_acceleration=a[:, 1],
+        bridge_displacement=w,
+        contact_force=force,
+        probe_displacement=probe,
+        contact_lost=lost,
+        iterations=iterations,
+        solver=solver,
+        vehicle=vehicle,
+        inputs=inputs,
+    )
+
+
+def _describe_road(road: Profile) -> dict:
+    if hasattr(road, "describe"):
+        d = road.describe()
+        json.dumps(d)
+        return d
+    return {"kind": type(road).__name__}
+
+
+def _coupled(cross, vehicle, integ, r, u0, v0):
+    """Monolithic Newmark solution, step by step, on the bridge (scalar recurrences)."""
+    m, c, k = vehicle.matrices()
+    ks, weight, dt = vehicle.tyre_stiffness, vehicle.weight, cross.dt
+    mb, ms, cb = vehicle.body_mass, vehicle.axle_mass, vehicle.suspension_damping
+    n, first = cross.steps, cross.first_on_bridge
+    u = np.zeros((n, 2))
+    v = np.zeros((n, 2))
+    a = np.zeros((n, 2))
+    w = np.zeros(n)
+    force = np.zeros(n)
+    start = max(first, 1)
+    # approach (and the initial sample): vehicle on the rigid road
+    fa = np.zeros((start, 2))
+    fa[:, 1] = ks * r[:start]
+    u[:start], v[:start], a[:start] = integ.response(fa, u0, v0)
+    force[:start] = -weight + ks * (u[:start, 1] - r[:start])
+    a0c, a1c, a2c = 4.0 / dt**2, 2.0 / dt, 4.0 / dt
+    keff = k + a0c * m + a1c * c
+    kinv = np.linalg.inv(keff)
+    k00, k01, k10, k11 = kinv[0, 0], kinv[0, 1], kinv[1, 0], kinv[1, 1]
+    kap_b, kap_a = ks * k01, ks * k11
+    g = cross.influence
+    ub, ua = u[start - 1]
+    vb, va = v[start - 1]
+    ab, aa = a[start - 1]
+    fb = force[first:]  # view: the bridge part of the force history
+    for kk in range(start, n):
+        j = kk - first
+        hc = cb * (a1c * (ub - ua) + (vb - va))
+        hb = mb * (a0c * ub + a2c * vb + ab) + hc
+        ha = ms * (a0c * ua + a2c * va + aa) - hc
+        ub0 = k00 * hb + k01 * ha
+        ua0 = k10 * hb + k11 * ha
+        gkk = g[j, j]
+        what = g[j, :j] @ fb[:j]
+        rk = r[kk]
+        wk = (what + gkk * (-weight + ks * (ua0 + (kap_a - 1.0) * rk))) / (
+            1.0 - gkk * ks * (kap_a - 1.0)
+        )
+        p = rk + wk
+        ub1 = ub0 + kap_b * p
+        ua1 = ua0 + kap_a * p
+        fb[j] = -weight + ks * (ua1 - p)
+        ab1 = a0c * (ub1 - ub) - a2c * vb - ab
+        aa1 = a0c * (ua1 - ua) - a2c * va - aa
+        vb = a1c * (ub1 - ub) - vb
+        va = a1c * (ua1 - ua) - va
+        ub, ua, ab, aa = ub1, ua1, ab1, aa1
+        u[kk] = ub, ua
+        v[kk] = vb, va
+        a[kk] = ab, aa
+        w[kk] = wk
+    return u, v, a, w, 0
