@@ -1,0 +1,103 @@
+"""Cross-validation against the peer program VBI-2D and the closed-form moving force.
+
+Data: tests/data/*.csv, copied from shared/reference (see REFERENCE_README.md there:
+10 m beam, 100 elements, undamped, quarter car at 25 m/s, smooth road, no approach,
+dt = 1 ms, 0.4 s window, VBI-2D commit 1d36c83 under GNU Octave 7.3.0).
+"""
+
+import numpy as np
+import pytest
+
+from bdpd.road import SmoothProfile
+from bdpd.simulation import beam_bridge
+from bdpd.vbi import ConvergenceError, crossing, simulate_pass
+from bdpd.vehicle import QuarterCar
+
+SIGNALS = {
+    "a_body_up_mps2": "body_acceleration",
+    "a_axle_up_mps2": "axle_acceleration",
+    "w_under_wheel_up_m": "bridge_displacement",
+    "contact_force_on_bridge_up_N": "contact_force",
+    "w_mid_up_m": "probe_displacement",
+    "u_body_up_m": "body_displacement",
+    "u_axle_up_m": "axle_displacement",
+}
+
+
+@pytest.fixture(scope="module")
+def reference_crossing():
+    bridge = beam_bridge(span=10, elements=100, damping_ratio=0.0)  # all modes: full FE
+    return crossing(bridge, speed=25.0, approach=0.0, dt=1e-3)
+
+
+def max_relative_error(ours, theirs):
+    """max |ours - theirs| / max |theirs| (relative to the signal's peak)."""
+    return np.max(np.abs(ours - theirs)) / np.max(np.abs(theirs))
+
+
+@pytest.mark.parametrize(
+    ("solver", "tol", "file"),
+    [
+        ("coupled", 0.01, "vbi2d_qcar_smooth_coupled_dt1e-3.csv"),
+        ("iterative", 1e-10, "vbi2d_qcar_smooth_coupled_dt1e-3.csv"),
+        ("iterative", 1e-10, "vbi2d_qcar_smooth_fulliter_dt1e-3.csv"),
+    ],
+)
+def test_quarter_car_matches_vbi2d(reference, reference_crossing, solver, tol, file):
+    ref = reference(file)
+    res = simulate_pass(
+        reference_crossing, QuarterCar(), SmoothProfile(), solver=solver, tol=tol
+    )
+    np.testing.assert_allclose(res.time, ref["t_s"], atol=1e-12)
+    np.testing.assert_allclose(res.x, ref["x_wheel_m"], atol=1e-9)
+    for column, attr in SIGNALS.items():
+        err = max_relative_error(getattr(res, attr), ref[column])
+        assert err <= 1e-6, (
+            f"{solver}: {attr} differs from VBI-2D by {err:.2e} of its peak"
+        )
+
+
+def test_moving_force_matches_vbi2d_and_analytical_series(
+    reference, reference_crossing
+):
+    """Constant force 165 789 N (no interaction): midspan displacement."""
+    cross = reference_crossing
+    force = np.full(cross.steps - cross.first_on_bridge, -165_789.0)
+    w_mid = cross.probe_influence @ force
+    fe = reference("vbi2d_movingforce_novbi_dt1e-3.csv")["w_mid_up_m"]
+    assert max_relative_error(w_mid, fe) <= 1e-6
+    exact = reference("analytical_movingforce_fryba_dt1e-3.csv")[
+        "w_mid_up_m_P165789N_50modes"
+    ]
+    assert max_relative_error(w_mid, exact) <= 2e-3
+
+
+def test_iterative_paper_tolerance_is_close_but_not_exact(
+    reference, reference_crossing
+):
+    """With the paper's 1 % criterion the iteration stops early; it is still close."""
+    ref = reference("vbi2d_qcar_smooth_coupled_dt1e-3.csv")
+    res = simulate_pass(
+        reference_crossing, QuarterCar(), SmoothProfile(), solver="iterative", tol=0.01
+    )
+    assert res.iterations >= 2
+    assert max_relative_error(res.bridge_displacement, ref["w_under_wheel_up_m"]) < 0.01
+
+
+def test_iterative_raises_when_it_cannot_converge(reference_crossing):
+    with pytest.raises(ConvergenceError, match="did not converge"):
+        simulate_pass(
+            reference_crossing,
+            QuarterCar(),
+            SmoothProfile(),
+            solver="iterative",
+            tol=1e-12,
+            max_iterations=2,
+        )
+
+
+def test_unknown_solver_rejected(reference_crossing):
+    with pytest.raises(ValueError, match="coupled, iterative"):
+        simulate_pass(
+            reference_crossing, QuarterCar(), SmoothProfile(), solver="monolithic"
+        )
