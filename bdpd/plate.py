@@ -40,10 +40,11 @@ On every sub-cell the integrand is then a polynomial of degree <= 5, so the inte
 exact (to round-off) wherever the strip edges and the taper fall, e.g. a B/30 strip on
 a 10-element-wide mesh is neither lost nor rounded to an element row, and moving it by a
 fraction of an element changes K continuously. For comparison, plain 4 x 4 Gauss
-sampling per element (no splitting) misrepresents the stiffness loss of a B/30
-strip on a 10-element-wide mesh by XXX depending on where it lies relative to the
-Gauss points (see tests/test_plate.py). Damage given as an arbitrary
-callable factor(x, y) without declared breaks is only sampled at the Gauss points.
+sampling per element (no splitting) gets the mode-energy loss of a B/30 strip on a
+10-element-wide mesh wrong by -100 % (strip between Gauss points) to about +50 %,
+depending on where the strip lies (8 x 8: still -30 % to +3 %; tests/test_plate.py).
+Damage given as an arbitrary callable factor(x, y) without declared breaks is only
+sampled at the Gauss points.
 
 Supports
 --------
@@ -235,7 +236,7 @@ class PlateDamage:
 
     def describe(self) -> dict:
         return {
-            "type": "PlateDamage",
+            "kind": "sinha_crack_strip",
             "depth": self.crack.depth,
             "position": self.crack.position,
             "half_length": self.crack.half_length,
@@ -435,9 +436,10 @@ class PlateModel:
         x, y = self._track(x, y)
         nx, ny = self.elements_x, self.elements_y
         hx, hy = self.length / nx, self.width / ny
-        on = (x >= 0.0) & (x <= self.length)
+        tol = 1e-9 * self.length  # as the beam: round-off at the ends is "on"
+        on = (x >= -tol) & (x <= self.length + tol)
         rows = np.flatnonzero(on)
-        xo, yo = x[on], y[on]
+        xo, yo = np.clip(x[on], 0.0, self.length), y[on]
         ex = np.minimum(np.floor(xo / hx).astype(int), nx - 1)
         ey = np.minimum(np.floor(yo / hy).astype(int), ny - 1)
         xi = 2.0 * (xo - ex * hx) / hx - 1.0
@@ -464,11 +466,21 @@ class PlateModel:
         """JSON-serialisable description of every input (provenance)."""
         d = self.damage
         if d is None:
-            dmg = None
+            dmg = {"kind": "none"}
+        elif isinstance(d, SinhaCrack):
+            dmg = {
+                "kind": "sinha_crack",
+                "depth": d.depth,
+                "position": d.position,
+                "half_length": d.half_length,
+                "band": "full",
+            }
+        elif isinstance(d, SampledStiffness):
+            dmg = {"kind": "sampled", "x": d.x.tolist(), "factor": d.factor.tolist()}
         elif hasattr(d, "describe"):
             dmg = d.describe()
         else:
-            dmg = {"type": type(d).__name__, "repr": repr(d)}
+            dmg = {"kind": "callable", "repr": repr(d)}
         return {
             "model": "plate",
             "element": "ACM rectangular plate bending (Adini-Clough-Melosh, Logan)",
