@@ -63,3 +63,22 @@ def spawn(seed: Seed, n: int, *, name: str = "seed") -> list[np.random.Generator
     else:
         ss = np.random.SeedSequence(int(seed))
     return [np.random.default_rng(child) for child in ss.spawn(n)]
+
+
+def describe_seed(seed: Seed) -> int | dict | str:
+    """JSON-serialisable record of ``seed`` (for metadata of generated data).
+
+    An ``int`` as is; a ``SeedSequence`` as ``{"entropy": ..., "spawn_key": [...]}``;
+    a ``Generator`` only as the string ``"numpy.random.Generator"`` (its state at the
+    time of the call is not recorded, so such results cannot be regenerated from the
+    record).
+    """
+    _check_seed("seed", seed)
+    if isinstance(seed, np.random.Generator):
+        return "numpy.random.Generator"
+    if isinstance(seed, np.random.SeedSequence):
+        entropy = seed.entropy
+        if not isinstance(entropy, int):
+            entropy = [int(e) for e in np.atleast_1d(entropy)]
+        return {"entropy": entropy, "spawn_key": [int(k) for k in seed.spawn_key]}
+    return int(seed)

@@ -24,15 +24,16 @@ D. Cebon (1999), Handbook of Vehicle-Road Interaction, Swets & Zeitlinger, §3
 Elhattab, Uddin & OBrien (2016), J. Civil Struct. Health Monit. 6:839-850, §7.4.
 """
 
+import json
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from typing import Protocol, runtime_checkable
 
 import numpy as np
 from scipy import special
 
 from bdpd import _checks
-from bdpd._random import Seed, rng
+from bdpd._random import Seed, describe_seed, rng
 
 N0 = 0.1
 """Reference spatial frequency n0 of ISO 8608 [cycle/m]."""
@@ -81,8 +82,24 @@ class SmoothProfile:
         _checks.finite_array("x", x, ndim=x.ndim)
         return np.zeros_like(x)
 
+    def describe(self) -> dict:
+        """JSON-serialisable description, ``{"kind": "smooth"}``."""
+        return {"kind": "smooth"}
+
     def __repr__(self) -> str:
         return "SmoothProfile()"
+
+
+def _info(info: Mapping | None) -> dict:
+    """Copy of ``info`` after checking that it is a JSON-serialisable mapping."""
+    if info is None:
+        return {}
+    if not isinstance(info, Mapping):
+        raise ValueError(f"info must be a mapping (dict), got {type(info).__name__}")
+    try:
+        return json.loads(json.dumps(dict(info)))
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"info must be JSON-serialisable: {exc}") from None
 
 
 class SampledProfile:
@@ -94,6 +111,9 @@ class SampledProfile:
         Positions [m] from the bridge start, finite and strictly increasing, N >= 2.
     z : array_like, shape (N,)
         Elevations [m] (positive up) at ``x``, finite.
+    info : mapping, optional
+        JSON-serialisable provenance (e.g. the ISO parameters and seed), returned by
+        :meth:`describe`.
 
     Attributes
     ----------
@@ -107,7 +127,7 @@ class SampledProfile:
     the simulated run is an error, not a silent constant extrapolation.
     """
 
-    def __init__(self, x, z) -> None:
+    def __init__(self, x, z, *, info: Mapping | None = None) -> None:
         x = _checks.increasing("profile x", _checks.finite_array("profile x", x))
         z = _checks.finite_array("profile z", z)
         if z.shape != x.shape:
@@ -119,6 +139,7 @@ class SampledProfile:
         self._z = z.copy()
         self._x.flags.writeable = False
         self._z.flags.writeable = False
+        self._info = _info(info)
 
     @property
     def x(self) -> np.ndarray:
@@ -148,6 +169,16 @@ class SampledProfile:
                 f"[{x.min():g}, {x.max():g}] m"
             )
         return np.interp(x, self._x, self._z)
+
+    def describe(self) -> dict:
+        """JSON-serialisable description: range, number of samples and ``info``."""
+        return {
+            "kind": "sampled",
+            "x_start": float(self._x[0]),
+            "x_end": float(self._x[-1]),
+            "samples": int(self._x.size),
+            **self._info,
+        }
 
     def __repr__(self) -> str:
         return (
@@ -344,7 +375,16 @@ def iso8608_profile(
     )
     theta = rng(seed).uniform(0.0, 2.0 * np.pi, size=syn.band.size)
     z = syn.to_space(syn.amplitude * np.exp(1j * theta))
-    return SampledProfile(syn.x, z)
+    info = {
+        "kind": "iso8608",
+        "road_class": road_class.strip().upper() if gd_n0 is None else None,
+        "gd_n0": g0,
+        "waviness": w,
+        "n_min": float(n_min),
+        "n_max": float(n_max),
+        "seed": describe_seed(seed),
+    }
+    return SampledProfile(syn.x, z, info=info)
 
 
 # --------------------------------------------------------------------------------------
@@ -458,6 +498,8 @@ class Carpet:
         lane edge for :func:`iso8608_carpet`), strictly increasing, T >= 2.
     z : array_like, shape (T, N)
         Elevations [m] (positive up), ``z[j]`` is the track at ``y[j]``.
+    info : mapping, optional
+        JSON-serialisable provenance, returned by :meth:`describe`.
 
     Notes
     -----
@@ -471,7 +513,7 @@ class Carpet:
     transverse positions 0.3 m apart.
     """
 
-    def __init__(self, x, y, z) -> None:
+    def __init__(self, x, y, z, *, info: Mapping | None = None) -> None:
         x = _checks.increasing("carpet x", _checks.finite_array("carpet x", x))
         y = _checks.increasing("carpet y", _checks.finite_array("carpet y", y))
         z = _checks.finite_array("carpet z", z, ndim=2)
@@ -483,6 +525,7 @@ class Carpet:
         self._x, self._y, self._z = x.copy(), y.copy(), z.copy()
         for a in (self._x, self._y, self._z):
             a.flags.writeable = False
+        self._info = _info(info)
 
     @property
     def x(self) -> np.ndarray:
@@ -520,7 +563,21 @@ class Carpet:
             np.clip(np.searchsorted(self._y, yv, side="right") - 1, 0, self._y.size - 2)
         )
         t = (yv - self._y[j]) / (self._y[j + 1] - self._y[j])
-        return SampledProfile(self._x, (1.0 - t) * self._z[j] + t * self._z[j + 1])
+        z = (1.0 - t) * self._z[j] + t * self._z[j + 1]
+        info = {"kind": "carpet_track", "y": yv, "carpet": self.describe()}
+        return SampledProfile(self._x, z, info=info)
+
+    def describe(self) -> dict:
+        """JSON-serialisable description: grid and ``info``."""
+        return {
+            "kind": "carpet",
+            "x_start": float(self._x[0]),
+            "x_end": float(self._x[-1]),
+            "samples": int(self._x.size),
+            "y": [float(self._y[0]), float(self._y[-1])],
+            "tracks": int(self._y.size),
+            **self._info,
+        }
 
     def __repr__(self) -> str:
         return (
@@ -695,4 +752,14 @@ def iso8608_carpet(
         amps[s : s + chunk] = np.einsum("kij,kj->ki", factor, zeta[s : s + chunk])
 
     z = syn.to_space((syn.amplitude[:, None] * amps).T)
-    return Carpet(syn.x, y, z)
+    info = {
+        "kind": "iso8608_carpet",
+        "road_class": road_class.strip().upper() if gd_n0 is None else None,
+        "gd_n0": g0,
+        "waviness": w,
+        "n_min": float(n_min),
+        "n_max": float(n_max),
+        "coherence": coherence if isinstance(coherence, str) else repr(coherence),
+        "seed": describe_seed(seed),
+    }
+    return Carpet(syn.x, y, z, info=info)

@@ -1,5 +1,6 @@
 """Tests of bdpd.road: ISO 8608 profiles, sampled profiles and carpets."""
 
+import json
 import time
 
 import numpy as np
@@ -438,3 +439,22 @@ def test_carpet_constructor_checks():
         road.Carpet([0.0, 1.0], [0.0, 1.0, 2.0], np.zeros((2, 2)))
     with pytest.raises(ValueError, match="carpet y"):
         road.Carpet([0.0, 1.0], [1.0, 0.0], np.zeros((2, 2)))
+
+
+def test_describe_is_json_provenance():
+    p = road.iso8608_profile(-100.0, 10.0, road_class="c", seed=3)
+    d = json.loads(json.dumps(p.describe()))
+    assert d["kind"] == "iso8608" and d["road_class"] == "C" and d["seed"] == 3
+    assert d["gd_n0"] == 256e-6 and d["x_start"] == -100.0 and d["samples"] == 2201
+    assert (
+        road.iso8608_profile(0, 5, gd_n0=3e-5, seed=1).describe()["road_class"] is None
+    )
+    c = road.iso8608_carpet(0.0, 10.0, lane_width=1.0, seed=np.random.SeedSequence(5))
+    t = json.loads(json.dumps(c.track(0.33).describe()))
+    assert t["kind"] == "carpet_track" and t["y"] == 0.33
+    assert t["carpet"]["coherence"] == "cebon_isotropic"
+    assert t["carpet"]["seed"] == {"entropy": 5, "spawn_key": []}
+    assert road.SmoothProfile().describe() == {"kind": "smooth"}
+    assert road.SampledProfile([0, 1], [0, 0]).describe()["kind"] == "sampled"
+    with pytest.raises(ValueError, match="info"):
+        road.SampledProfile([0, 1], [0, 0], info={"bad": object()})
