@@ -37,7 +37,7 @@ def _snr(snr_db) -> float | None:
     return None if v == math.inf else v
 
 
-def noise_std(signal, *, snr_db: float) -> float:
+def noise_std(signal, *, snr_db: float | None) -> float:
     """Noise standard deviation sigma_n = rms(signal) 10^(-snr_db/20).
 
     Parameters
