@@ -1,0 +1,416 @@
+"""A scenario and its pair of passes: the one call every study is built from.
+
+A scenario is a nested mapping with the sections of the workflow config (``bridge``,
+``vehicle``, ``road``, ``damage``, ``measurement``, ``inversion``, ``wander``,
+``solver``); :data:`DEFAULTS` holds every key with its default, and :func:`resolve`
+fills in defaults and validates, naming the dotted key of any bad value.
+
+:func:`run_pair` then runs the baseline pass over the healthy bridge and the
+monitoring pass over the damaged bridge, each at its own transverse position on the
+road carpet, with sensor noise, a possibly wrong inversion vehicle and the chosen
+initial conditions, and returns the BDPD, its indicators and the true difference of
+bridge displacement. Same scenario and seed → the same result, bit for bit.
+
+Seeds: the pair's seed (int or SeedSequence) is split with ``SeedSequence.spawn``
+into independent streams for the road carpet, the baseline noise and the monitoring
+noise, in that order. A study that wants common random numbers (one road for every
+sample) passes its own ``carpet``.
+"""
+
+import copy
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from bdpd.beam import table2_section
+from bdpd.damage import sinha_crack
+from bdpd.difference import INDICATORS, bdpd, indicators
+from bdpd.inversion import apparent_profile
+from bdpd.modal import modal_bridge
+from bdpd.noise import add_channel_noise
+from bdpd.road import ISO_CLASSES, Carpet, SmoothProfile, iso8608_carpet
+from bdpd.vbi import SOLVERS, Crossing, crossing, simulate_pass
+from bdpd.vehicle import PROPERTY_NAMES, QuarterCar
+
+DEFAULTS: dict[str, dict] = {
+    "bridge": {
+        "model": "beam",
+        "span": 10.0,
+        "elements": 100,
+        "elements_y": 10,
+        "damping_ratio": 0.03,
+        "poisson": 0.2,
+        "modes": None,
+    },
+    "vehicle": {**QuarterCar().describe(), "speed": 25.0},
+    "road": {
+        "class": "A",
+        "gd_n0": None,
+        "approach": 100.0,
+        "lane_width": 3.6,
+        "track": 0.35,
+        "carpet": "cebon_isotropic",
+        "spacing": 0.05,
+    },
+    "damage": {"depth": 0.0, "at": 0.7, "width": "full"},
+    "measurement": {"snr_db": None, "dt": 0.001},
+    "inversion": {**dict.fromkeys(PROPERTY_NAMES, 1.0), "initial_conditions": "true"},
+    "wander": {"baseline": 0.0, "monitoring": 0.0},
+    "solver": {"method": "coupled", "tol": 0.01},
+}
+"""Every scenario key with its default (SI units). Vehicle defaults are *unverified*."""
+
+OUTPUTS = (*INDICATORS, "bdpd_error")
+"""Scalar outputs of a pair: peak, value at the damage, rms, and max |BDPD - truth|."""
+
+GRID_POINTS = 401
+"""Points of the common BDPD grid over [0, L] (0.025 m spacing on the 10 m bridge)."""
+
+
+def resolve(scenario: Mapping | None = None) -> dict:
+    """Defaults filled in and every value checked; returns a new nested dict.
+
+    Raises
+    ------
+    ValueError
+        Naming the dotted key (e.g. ``damage.depth``) and the allowed values.
+    """
+    out = copy.deepcopy(DEFAULTS)
+    for section, values in (scenario or {}).items():
+        if section not in DEFAULTS:
+            raise ValueError(
+                f"unknown scenario section {section!r}; allowed: {', '.join(DEFAULTS)}"
+            )
+        if not isinstance(values, Mapping):
+            raise ValueError(f"{section} must be a mapping of keys to values")
+        for key, value in values.items():
+            if key not in DEFAULTS[section]:
+                raise ValueError(
+                    f"unknown key {section}.{key}; allowed: {', '.join(DEFAULTS[section])}"
+                )
+            out[section][key] = value
+    _validate(out)
+    return out
+
+
+def _num(s: dict, dotted: str, check, what: str, *, allow_none: bool = False):
+    section, key = dotted.split(".")
+    value = s[section][key]
+    if value is None and allow_none:
+        return None
+    if isinstance(value, bool) or not isinstance(value, int | float | np.number):
+        raise ValueError(f"{dotted} must be {what}, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value) or not check(value):
+        raise ValueError(f"{dotted} must be {what}, got {value!r}")
+    s[section][key] = value
+    return value
+
+
+def _choice(s: dict, dotted: str, allowed) -> str:
+    section, key = dotted.split(".")
+    value = s[section][key]
+    if value not in allowed:
+        raise ValueError(
+            f"{dotted} must be one of {', '.join(map(str, allowed))}, got {value!r}"
+        )
+    return value
+
+
+def _whole(s: dict, dotted: str, *, allow_none: bool = False) -> int | None:
+    section, key = dotted.split(".")
+    value = s[section][key]
+    if value is None and allow_none:
+        return None
+    if isinstance(value, float) and value.is_integer():
+        value = int(value)
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
+        raise ValueError(f"{dotted} must be a whole number >= 1, got {value!r}")
+    s[section][key] = int(value)
+    return int(value)
+
+
+def _validate(s: dict) -> None:
+    positive, non_negative = (lambda v: v > 0), (lambda v: v >= 0)
+    _choice(s, "bridge.model", ("beam", "plate"))
+    _num(s, "bridge.span", positive, "a number > 0 [m]")
+    _whole(s, "bridge.elements")
+    _whole(s, "bridge.elements_y")
+    _whole(s, "bridge.modes", allow_none=True)
+    _num(s, "bridge.damping_ratio", lambda v: 0 <= v < 1, "a ratio in [0, 1)")
+    _num(s, "bridge.poisson", lambda v: 0 <= v < 0.5, "a ratio in [0, 0.5)")
+    for name in PROPERTY_NAMES:
+        check = non_negative if name == "suspension_damping" else positive
+        _num(
+            s,
+            f"vehicle.{name}",
+            check,
+            "a number > 0" if check is positive else "a number >= 0",
+        )
+        _num(s, f"inversion.{name}", positive, "a multiplier > 0")
+    _num(s, "vehicle.speed", positive, "a speed > 0 [m/s]")
+    _choice(s, "road.class", ("smooth", *ISO_CLASSES))
+    _num(s, "road.gd_n0", positive, "a PSD value > 0 [m3] or null", allow_none=True)
+    _num(s, "road.approach", non_negative, "a length >= 0 [m]")
+    _num(s, "road.lane_width", positive, "a width > 0 [m]")
+    _num(
+        s, "road.track", lambda v: 0 <= v <= 1, "a fraction of the deck width in [0, 1]"
+    )
+    _num(s, "road.spacing", positive, "a sample spacing > 0 [m]")
+    _num(s, "damage.depth", lambda v: 0 <= v < 1, "a depth fraction in [0, 1)")
+    _num(s, "damage.at", lambda v: 0 <= v <= 1, "a fraction of the span in [0, 1]")
+    _num(
+        s,
+        "measurement.snr_db",
+        lambda v: True,
+        "a number [dB] or null (no noise)",
+        allow_none=True,
+    )
+    _num(s, "measurement.dt", positive, "a time step > 0 [s]")
+    ic = s["inversion"]["initial_conditions"]
+    if not (ic in ("true", "zero") or isinstance(ic, Mapping)):
+        raise ValueError(
+            "inversion.initial_conditions must be 'true', 'zero' or a mapping "
+            f"{{displacement: m, velocity: m/s}}, got {ic!r}"
+        )
+    _num(s, "wander.baseline", lambda v: True, "an offset [m]")
+    _num(s, "wander.monitoring", lambda v: True, "an offset [m]")
+    _choice(s, "solver.method", SOLVERS)
+    _num(s, "solver.tol", positive, "a tolerance > 0")
+    width = deck_width(s)
+    for which in ("baseline", "monitoring"):
+        y = wheel_position(s, which)
+        if s["bridge"]["model"] == "plate" and not 0 <= y <= width:
+            raise ValueError(
+                f"wander.{which}: the wheel at y = {y:g} m is off the deck [0, {width:g}] m"
+            )
+        if s["road"]["class"] != "smooth" and not 0 <= y <= s["road"]["lane_width"]:
+            raise ValueError(
+                f"wander.{which}: the wheel at y = {y:g} m is off the carpet "
+                f"[0, road.lane_width = {s['road']['lane_width']:g}] m"
+            )
+
+
+def deck_width(s: Mapping) -> float:
+    """Deck width B [m] of the scenario's bridge (Table 2 preset)."""
+    return table2_section(s["bridge"]["span"]).width
+
+
+def wheel_position(s: Mapping, which: str) -> float:
+    """Transverse wheel position y [m] of the ``baseline`` or ``monitoring`` pass.
+
+    ``y = road.track * B + wander.<which>``, measured from the deck (and carpet) edge.
+    """
+    return s["road"]["track"] * deck_width(s) + s["wander"][which]
+
+
+@dataclass(eq=False)
+class ModelCache:
+    """Bridge crossings reused between pairs that share a bridge, damage and run.
+
+    Keys are the parts of the scenario that define a crossing; ``max_size`` bounds
+    memory (least recently used entries are dropped).
+    """
+
+    max_size: int = 8
+    _store: dict = field(default_factory=dict)
+
+    def crossing(self, s: Mapping, *, damaged: bool, track: float | None) -> Crossing:
+        key = _crossing_key(s, damaged=damaged, track=track)
+        if key in self._store:
+            value = self._store.pop(key)
+        else:
+            value = build_crossing(s, damaged=damaged, track=track)
+        self._store[key] = value
+        while len(self._store) > self.max_size:
+            self._store.pop(next(iter(self._store)))
+        return value
+
+
+def _crossing_key(s: Mapping, *, damaged: bool, track: float | None) -> tuple:
+    b = s["bridge"]
+    d = s["damage"] if damaged and s["damage"]["depth"] > 0 else None
+    return (
+        tuple(sorted((k, v) for k, v in b.items())),
+        None if d is None else (d["depth"], d["at"], str(d["width"])),
+        s["vehicle"]["speed"],
+        s["road"]["approach"],
+        s["measurement"]["dt"],
+        track,
+    )
+
+
+def build_crossing(s: Mapping, *, damaged: bool, track: float | None) -> Crossing:
+    """Healthy or damaged bridge of the scenario, prepared for its passes."""
+    b, d = s["bridge"], s["damage"]
+    depth = d["depth"] if damaged else 0.0
+    if b["model"] == "beam":
+        from bdpd.beam import beam_model
+
+        if str(d["width"]) != "full":
+            raise ValueError(
+                "damage.width must be 'full' for a beam bridge (use a plate)"
+            )
+        section = table2_section(b["span"])
+        damage = (
+            sinha_crack(depth, span=b["span"], section_depth=section.depth, at=d["at"])
+            if depth > 0
+            else None
+        )
+        fe = beam_model(span=b["span"], elements=b["elements"], damage=damage)
+    else:
+        from bdpd.plate import plate_damage, plate_model
+
+        damage = (
+            plate_damage(depth, span=b["span"], at=d["at"], band=d["width"])
+            if depth > 0
+            else None
+        )
+        fe = plate_model(
+            span=b["span"],
+            elements_x=b["elements"],
+            elements_y=b["elements_y"],
+            poisson=b["poisson"],
+            damage=damage,
+        )
+    bridge = modal_bridge(fe, damping_ratio=b["damping_ratio"], modes=b["modes"])
+    return crossing(
+        bridge,
+        speed=s["vehicle"]["speed"],
+        approach=s["road"]["approach"],
+        dt=s["measurement"]["dt"],
+        track=track,
+    )
+
+
+def scenario_carpet(s: Mapping, *, seed) -> Carpet | None:
+    """The road carpet of a scenario (None for a smooth road), seeded."""
+    r = s["road"]
+    if r["class"] == "smooth":
+        return None
+    return iso8608_carpet(
+        -r["approach"] - 1.0,
+        s["bridge"]["span"] + 1.0,
+        lane_width=r["lane_width"],
+        road_class=r["class"],
+        gd_n0=r["gd_n0"],
+        spacing=r["spacing"],
+        coherence=r["carpet"],
+        seed=seed,
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class PairResult:
+    """BDPD of one baseline/monitoring pair.
+
+    Attributes
+    ----------
+    x : ndarray
+        Common grid [m] over the span (:data:`GRID_POINTS` points).
+    bdpd : ndarray
+        Measured BDPD = AP_monitoring - AP_baseline on ``x`` [m].
+    bdpd_true : ndarray
+        True difference of the bridge displacement under the wheel [m].
+    outputs : dict
+        :data:`OUTPUTS` (m): ``bdpd_peak``, ``bdpd_at_damage``, ``bdpd_rms``,
+        ``bdpd_error`` = max |bdpd - bdpd_true|.
+    positions : tuple
+        Transverse wheel positions (baseline, monitoring) [m].
+    contact_lost : bool
+        Whether either pass lost tyre contact.
+    """
+
+    x: np.ndarray
+    bdpd: np.ndarray
+    bdpd_true: np.ndarray
+    outputs: dict
+    positions: tuple[float, float]
+    contact_lost: bool
+
+
+def run_pair(
+    scenario: Mapping,
+    *,
+    seed,
+    carpet: Carpet | None = None,
+    cache: ModelCache | None = None,
+    resolved: bool = False,
+) -> PairResult:
+    """Run the baseline and monitoring passes of ``scenario`` and their BDPD.
+
+    Parameters
+    ----------
+    scenario : mapping
+        Scenario sections (see :data:`DEFAULTS`); validated unless ``resolved``.
+    seed : int or numpy.random.SeedSequence
+        Seed of this pair; spawned into road, baseline-noise and monitoring-noise
+        streams.
+    carpet : Carpet, optional
+        Road carpet to use (common random numbers across pairs); default: drawn from
+        the pair's road stream.
+    cache : ModelCache, optional
+        Reuse bridge crossings across calls.
+    resolved : bool
+        Skip :func:`resolve` (the caller already validated the scenario).
+    """
+    s = scenario if resolved else resolve(scenario)
+    cache = ModelCache() if cache is None else cache
+    ss = (
+        seed
+        if isinstance(seed, np.random.SeedSequence)
+        else np.random.SeedSequence(seed)
+    )
+    road_seed, noise_b, noise_m = ss.spawn(3)
+    if carpet is None:
+        carpet = scenario_carpet(s, seed=road_seed)
+    vehicle = QuarterCar(**{k: s["vehicle"][k] for k in PROPERTY_NAMES})
+    model = vehicle.scaled(**{k: s["inversion"][k] for k in PROPERTY_NAMES})
+    span = s["bridge"]["span"]
+    grid = np.linspace(0.0, span, GRID_POINTS)
+    plate = s["bridge"]["model"] == "plate"
+    aps, truths, positions, lost = [], [], [], False
+    for which, damaged, noise_seed in (
+        ("baseline", False, noise_b),
+        ("monitoring", True, noise_m),
+    ):
+        y = wheel_position(s, which)
+        cross = cache.crossing(s, damaged=damaged, track=y if plate else None)
+        road = SmoothProfile() if carpet is None else carpet.track(y)
+        res = simulate_pass(
+            cross, vehicle, road, solver=s["solver"]["method"], tol=s["solver"]["tol"]
+        )
+        acc = add_channel_noise(
+            np.stack([res.body_acceleration, res.axle_acceleration]),
+            snr_db=s["measurement"]["snr_db"],
+            seed=noise_seed,
+        )
+        ap = apparent_profile(
+            acc[0],
+            acc[1],
+            vehicle=model,
+            dt=cross.dt,
+            initial_conditions=s["inversion"]["initial_conditions"],
+            true_state=res.initial_state,
+        )
+        aps.append((res.x, ap))
+        truths.append((res.x, res.bridge_displacement))
+        positions.append(y)
+        lost = lost or bool(res.contact_lost.any())
+    diff = bdpd(*aps[0], *aps[1], grid=grid)
+    true = bdpd(*truths[0], *truths[1], grid=grid)
+    out = indicators(grid, diff, damage_at=s["damage"]["at"] * span)
+    out["bdpd_error"] = float(np.max(np.abs(diff - true)))
+    return PairResult(
+        x=grid,
+        bdpd=diff,
+        bdpd_true=true,
+        outputs=out,
+        positions=(positions[0], positions[1]),
+        contact_lost=lost,
+    )
+
+
+__all__ = ["DEFAULTS", "OUTPUTS", "ModelCache", "PairResult", "resolve", "run_pair"]
