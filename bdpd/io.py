@@ -82,3 +82,21 @@ def write_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def open_log(path: str | os.PathLike):
+    """A ``log(msg)`` function writing timestamped, flushed lines to ``path``.
+
+    Used by the workflow scripts: progress of long jobs is visible in their log file
+    as it happens. Standard error is sent to the same file, so tracebacks land there.
+    """
+    import sys
+    import time
+
+    fh = open(path, "w", buffering=1)  # noqa: SIM115 - kept open for the job's life
+    sys.stderr = fh
+
+    def log(msg: str) -> None:
+        fh.write(f"{time.strftime('%H:%M:%S')} {msg}\n")
+
+    return log

@@ -1,0 +1,24 @@
+# bdpd: Monte Carlo and Sobol uncertainty studies of drive-by bridge monitoring.
+# Run: snakemake -j2 all   (config/config.yaml; see config/README.md)
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+# The default config file, config/config.yaml, comes from the default profile
+# (profiles/default -> workflow/profiles/default); --configfile replaces it.
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/design.smk"
+include: "workflow/rules/evaluate.smk"
+include: "workflow/rules/analyse.smk"
+include: "workflow/rules/plots.smk"
+
+
+report: "workflow/report/workflow.rst"
+
+
+rule all:
+    input:
+        all_outputs(),
+    default_target: True

@@ -1,0 +1,60 @@
+# Default studies of `snakemake -j2 all`. Every key is documented in config/README.md
+# and in workflow/schemas/config.schema.yaml; unknown keys are rejected.
+seed: 20161
+chunk_size: 128
+
+defaults:
+  bridge: {model: beam, span: 10.0, elements: 100, damping_ratio: 0.03}
+  vehicle: {speed: 25.0}            # quarter-car properties: unverified defaults
+  road: {class: A, approach: 100.0, lane_width: 3.6, track: 0.35}
+  damage: {depth: 0.2, at: 0.7}
+  measurement: {snr_db: null, dt: 0.001}
+  inversion: {initial_conditions: "true"}
+  wander: {baseline: 0.0, monitoring: 0.0}
+  solver: {method: coupled, tol: 0.01}
+
+studies:
+  beam_damage:                      # paper Fig. 7: BDPD vs damage for the three spans
+    design: cartesian
+    levels:
+      bridge.span: [10, 20, 30]
+      damage.depth: [0.0, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45, 0.50]
+
+  truck_error:                      # paper Fig. 14, as Monte Carlo: 10 % sigma on all five
+    design: monte_carlo
+    samples: 200
+    factors:
+      inversion.body_mass: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.axle_mass: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.suspension_stiffness: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.suspension_damping: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.tyre_stiffness: {dist: normal, mean: 1.0, sd: 0.1}
+
+  noise:                            # paper §7.1: realisations of sensor noise per SNR
+    design: cartesian
+    replicates: 50
+    levels:
+      measurement.snr_db: [40.0, 50.0, 60.0, 70.0, 80.0]
+
+  wander:                           # paper Fig. 17: each pass at its own transverse position
+    design: monte_carlo
+    samples: 200
+    factors:
+      wander.baseline: {dist: blab_litzka, sigma: 0.25}
+      wander.monitoring: {dist: blab_litzka, sigma: 0.25}
+
+  sobol_main:                       # global sensitivity over every uncertainty source
+    design: sobol
+    n_base: 256
+    second_order: false
+    factors:
+      damage.depth: {dist: uniform, low: 0.0, high: 0.5}
+      inversion.body_mass: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.axle_mass: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.suspension_stiffness: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.suspension_damping: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.tyre_stiffness: {dist: normal, mean: 1.0, sd: 0.1}
+      measurement.snr_db: {dist: uniform, low: 40, high: 80}
+      wander.baseline: {dist: blab_litzka}
+      wander.monitoring: {dist: blab_litzka}
+    outputs: [bdpd_peak, bdpd_at_damage, bdpd_rms, bdpd_error]

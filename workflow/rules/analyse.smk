@@ -1,0 +1,31 @@
+rule sobol:
+    input:
+        samples="results/{study}/samples.nc",
+    output:
+        sobol="results/{study}/sobol.nc",
+    params:
+        study=study_json,
+        seed=config["seed"],
+        code=CODE_VERSION,
+    log:
+        "logs/{study}/sobol.log",
+    conda:
+        "../envs/bdpd.yaml"
+    script:
+        "../scripts/sobol.py"
+
+
+rule summary:
+    input:
+        samples="results/{study}/samples.nc",
+    output:
+        summary="results/{study}/summary.nc",
+    params:
+        study=study_json,
+        code=CODE_VERSION,
+    log:
+        "logs/{study}/summary.log",
+    conda:
+        "../envs/bdpd.yaml"
+    script:
+        "../scripts/summary.py"

@@ -1,0 +1,36 @@
+rule evaluate:
+    input:
+        design="results/{study}/design.nc",
+    output:
+        chunk="results/{study}/chunks/{chunk}.nc",
+    params:
+        study=study_json,
+        rows=chunk_rows,
+        seed=config["seed"],
+        code=CODE_VERSION,
+    resources:
+        runtime=evaluate_runtime,
+        mem_mb=evaluate_mem_mb,
+    threads: 1
+    log:
+        "logs/{study}/evaluate_{chunk}.log",
+    conda:
+        "../envs/bdpd.yaml"
+    script:
+        "../scripts/evaluate.py"
+
+
+rule gather:
+    input:
+        design="results/{study}/design.nc",
+        chunks=chunk_files,
+    output:
+        samples="results/{study}/samples.nc",
+    params:
+        code=CODE_VERSION,
+    log:
+        "logs/{study}/gather.log",
+    conda:
+        "../envs/bdpd.yaml"
+    script:
+        "../scripts/gather.py"

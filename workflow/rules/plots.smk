@@ -1,0 +1,95 @@
+rule plot_sobol:
+    input:
+        sobol="results/{study}/sobol.nc",
+    output:
+        indices=report(
+            "results/{study}/figures/sobol_indices.png",
+            caption="../report/sobol_indices.rst",
+            category="Sensitivity",
+            subcategory="{study}",
+            labels={"study": "{study}", "figure": "Sobol indices"},
+        ),
+        convergence=report(
+            "results/{study}/figures/sobol_convergence.png",
+            caption="../report/sobol_convergence.rst",
+            category="Sensitivity",
+            subcategory="{study}",
+            labels={"study": "{study}", "figure": "convergence"},
+        ),
+    params:
+        evaluations=study_evaluations,
+        seed=config["seed"],
+    log:
+        "logs/{study}/plot_sobol.log",
+    conda:
+        "../envs/bdpd.yaml"
+    script:
+        "../scripts/plot_sobol.py"
+
+
+rule plot_summary:
+    input:
+        summary="results/{study}/summary.nc",
+    output:
+        figure=report(
+            "results/{study}/figures/summary.png",
+            caption="../report/summary.rst",
+            category="Studies",
+            subcategory="{study}",
+            labels={"study": "{study}", "figure": "outputs per level"},
+        ),
+    params:
+        evaluations=study_evaluations,
+        seed=config["seed"],
+    log:
+        "logs/{study}/plot_summary.log",
+    conda:
+        "../envs/bdpd.yaml"
+    script:
+        "../scripts/plot_summary.py"
+
+
+rule plot_curves:
+    input:
+        samples="results/{study}/samples.nc",
+    output:
+        figure=report(
+            "results/{study}/figures/bdpd_curves.png",
+            caption="../report/bdpd_curves.rst",
+            category="Studies",
+            subcategory="{study}",
+            labels={"study": "{study}", "figure": "BDPD curves"},
+        ),
+    params:
+        study=study_json,
+        evaluations=study_evaluations,
+        seed=config["seed"],
+    log:
+        "logs/{study}/plot_curves.log",
+    conda:
+        "../envs/bdpd.yaml"
+    script:
+        "../scripts/plot_curves.py"
+
+
+rule plot_scatter:
+    input:
+        samples="results/{study}/samples.nc",
+    output:
+        figure=report(
+            "results/{study}/figures/scatter.png",
+            caption="../report/scatter.rst",
+            category="Studies",
+            subcategory="{study}",
+            labels={"study": "{study}", "figure": "outputs vs factors"},
+        ),
+    params:
+        study=study_json,
+        evaluations=study_evaluations,
+        seed=config["seed"],
+    log:
+        "logs/{study}/plot_scatter.log",
+    conda:
+        "../envs/bdpd.yaml"
+    script:
+        "../scripts/plot_scatter.py"
