@@ -406,7 +406,7 @@ def _set(scenario: dict, path: str, value) -> None:
     section, key = path.split(".")
     if isinstance(value, np.generic):
         value = value.item()
-    scenario[section][key] = value
+    scenario.setdefault(section, {})[key] = value
 
 
 def ishigami(
@@ -770,8 +770,9 @@ def summary(samples: xr.Dataset, study: Mapping) -> xr.Dataset:
     )
     data["count"] = ("level", np.bincount(group, minlength=n_l))
     coords = {"level": np.arange(n_l), "quantile": q, "x": samples.x}
-    for i, p in enumerate(names):
-        coords[p] = ("level", np.array([lv[i] for lv in levels]))
+    first = [int(np.flatnonzero(group == g)[0]) for g in range(n_l)]
+    for p in names:
+        coords[p] = ("level", samples[p].values[first])
     return xr.Dataset(
         data,
         coords=coords,
