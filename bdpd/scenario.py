@@ -331,6 +331,27 @@ class PairResult:
     contact_lost: bool
 
 
+def _pair_seed(seed) -> np.random.SeedSequence:
+    """The pair's seed as a SeedSequence of its own.
+
+    A SeedSequence given by the caller is copied: spawning from it would advance it,
+    and the same object would give another result on the next call. ``None`` (fresh
+    OS entropy) is refused, so that every pair can be run again bit for bit.
+    """
+    if isinstance(seed, np.random.SeedSequence):
+        return np.random.SeedSequence(
+            seed.entropy,
+            spawn_key=seed.spawn_key,
+            pool_size=seed.pool_size,
+            n_children_spawned=seed.n_children_spawned,
+        )
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ValueError(
+            f"seed must be an int >= 0 or a numpy.random.SeedSequence, got {seed!r}"
+        )
+    return np.random.SeedSequence(int(seed))
+
+
 def run_pair(
     scenario: Mapping,
     *,
@@ -358,12 +379,7 @@ def run_pair(
     """
     s = scenario if resolved else resolve(scenario)
     cache = ModelCache() if cache is None else cache
-    ss = (
-        seed
-        if isinstance(seed, np.random.SeedSequence)
-        else np.random.SeedSequence(seed)
-    )
-    road_seed, noise_b, noise_m = ss.spawn(3)
+    road_seed, noise_b, noise_m = _pair_seed(seed).spawn(3)
     if carpet is None:
         carpet = scenario_carpet(s, seed=road_seed)
     vehicle = QuarterCar(**{k: s["vehicle"][k] for k in PROPERTY_NAMES})
@@ -377,6 +393,11 @@ def run_pair(
         ("monitoring", True, noise_m),
     ):
         y = wheel_position(s, which)
+        if carpet is not None and not carpet.y[0] <= y <= carpet.y[-1]:
+            raise ValueError(
+                f"wander.{which}: the wheel at y = {y:g} m is off the given carpet "
+                f"[{carpet.y[0]:g}, {carpet.y[-1]:g}] m"
+            )
         cross = cache.crossing(s, damaged=damaged, track=y if plate else None)
         road = SmoothProfile() if carpet is None else carpet.track(y)
         res = simulate_pass(
