@@ -89,6 +89,39 @@ class ModalBridge:
         """
         return np.asarray(self.fe.interpolation(x, y) @ self.shapes)
 
+    @property
+    def truncated(self) -> bool:
+        """Whether modes were left out (then a static correction applies)."""
+        return self.omega.size < self.fe.stiffness.shape[0]
+
+    def residual_flexibility(
+        self, n: scipy.sparse.csr_matrix, n_p: scipy.sparse.csr_matrix
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Static flexibility of the modes left out, at the wheel and at the probe.
+
+        Parameters
+        ----------
+        n, n_p : sparse matrix
+            Interpolation rows (``fe.interpolation``) of the wheel positions and of the
+            probe point.
+
+        Returns
+        -------
+        r, r_p : ndarray
+            ``r[k] = N_k (K^-1 - Phi Omega^-2 Phi^T) N_k^T`` [m/N], the displacement
+            under the wheel per unit force there, and ``r_p[k]`` the same from the
+            wheel to the probe: the exact quasi-static response of the truncated modes
+            (modal acceleration method).
+        """
+        kinv = scipy.linalg.inv(self.fe.stiffness, check_finite=False)
+        nk = np.asarray(n @ kinv)  # (nx, dof): displacement field per unit wheel force
+        phi_x = np.asarray(n @ self.shapes)  # (nx, m)
+        phi_p = np.asarray(n_p @ self.shapes)[0]
+        inv_w2 = 1.0 / self.omega**2
+        r = np.asarray(n.multiply(nk).sum(axis=1)).ravel() - (phi_x**2) @ inv_w2
+        r_p = np.asarray(n_p @ nk.T).ravel() - phi_x @ (inv_w2 * phi_p)
+        return r, r_p
+
     def describe(self) -> dict:
         """JSON-serialisable description (FE model, modes, damping)."""
         return {

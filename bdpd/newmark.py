@@ -154,6 +154,11 @@ def modal_impulse_response(
     step 0 only. By linearity the response to any force history from rest is the
     discrete convolution ``q[k] = sum_i h[k - i] f[i]``.
 
+    After the forced step the mode recurs freely on its 2 x 2 Newmark step matrix
+    ``A``, so ``h`` obeys ``h[d+1] = tr(A) h[d] - det(A) h[d-1]`` for ``d >= 1``: the
+    response of a second-order recursive filter, run by :func:`scipy.signal.lfilter`
+    per mode from the first values of the recurrence.
+
     Returns
     -------
     ndarray (steps, m)
@@ -162,18 +167,37 @@ def modal_impulse_response(
     c = 2 * zeta * omega
     k = omega**2
     s_eff = 1 + GAMMA * dt * c + BETA * dt**2 * k
-    h = np.empty((steps, omega.size))
-    a = 1.0 / s_eff  # first step from rest with f = 1
-    v = GAMMA * dt * a
-    u = BETA * dt**2 * a
-    h[0] = u
-    for i in range(1, steps):
+
+    def step(u, v, a):
         a1 = (
             -k * (u + dt * v + (0.5 - BETA) * dt**2 * a)
             - c * (v + (1 - GAMMA) * dt * a)
         ) / s_eff
-        u = u + dt * v + dt**2 * ((0.5 - BETA) * a + BETA * a1)
-        v = v + dt * ((1 - GAMMA) * a + GAMMA * a1)
-        a = a1
-        h[i] = u
+        u1 = u + dt * v + dt**2 * ((0.5 - BETA) * a + BETA * a1)
+        v1 = v + dt * ((1 - GAMMA) * a + GAMMA * a1)
+        return u1, v1, a1
+
+    a = 1.0 / s_eff  # the step that carries the unit force, from rest
+    u, v = BETA * dt**2 * a, GAMMA * dt * a
+    h = np.empty((steps, omega.size))
+    h[0] = u
+    if steps == 1:
+        return h
+    u1, v1, a1 = step(u, v, a)
+    h[1] = u1
+    if steps == 2:
+        return h
+    # free step matrix A (same for every free step): trace and determinant
+    one, zero = np.ones_like(omega), np.zeros_like(omega)
+    a11, a21, _ = step(one, zero, -k)
+    a12, a22, _ = step(zero, one, -c)
+    tr, det = a11 + a22, a11 * a22 - a12 * a21
+    impulse = np.zeros(steps - 1)
+    impulse[0] = 1.0
+    for j in range(omega.size):
+        # y[n] = tr y[n-1] - det y[n-2], y[0] = h[1], y[1] = A-step of s1
+        y0 = h[1, j]
+        y1 = a11[j] * u1[j] + a12[j] * v1[j]
+        b = [y0, y1 - tr[j] * y0]
+        h[1:, j] = scipy.signal.lfilter(b, [1.0, -tr[j], det[j]], impulse)
     return h

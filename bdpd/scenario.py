@@ -42,7 +42,7 @@ DEFAULTS: dict[str, dict] = {
         "elements_y": 10,
         "damping_ratio": 0.03,
         "poisson": 0.2,
-        "modes": None,
+        "modes": 20,
     },
     "vehicle": {**QuarterCar().describe(), "speed": 25.0},
     "road": {

@@ -142,16 +142,19 @@ def crossing(
         raise ValueError(
             "dt is too large for the bridge: fewer than 2 samples on the span"
         )
-    phi = bridge.path_shapes(x[first:], track)  # (nb, m)
-    phi_probe = bridge.path_shapes(np.array([probe]), track)[0]  # (m,)
-    h = modal_impulse_response(bridge.omega, bridge.zeta, dt, nb)  # (nb, m)
-    g = np.zeros((nb, nb))
-    gp = np.zeros((nb, nb))
-    rows = np.arange(nb)
-    for d in range(nb):
-        a = phi[: nb - d] * h[d]
-        g[rows[d:], rows[: nb - d]] = np.einsum("ij,ij->i", phi[d:], a)
-        gp[rows[d:], rows[: nb - d]] = a @ phi_probe
+    n_wheel = bridge.fe.interpolation(x[first:], track)  # (nb, dof), sparse
+    n_probe = bridge.fe.interpolation(np.array([probe]), track)
+    phi = np.asarray(n_wheel @ bridge.shapes)  # (nb, m) mode shapes under the wheel
+    phi_probe = np.asarray(n_probe @ bridge.shapes)[0]  # (m,)
+    h = modal_impulse_response(bridge.omega, bridge.zeta, dt, nb)
+    g, gp = influence_matrices(phi, phi_probe, h)
+    if bridge.truncated:
+        # static correction for the modes left out (modal acceleration method): they
+        # respond quasi-statically, instantaneously, to the force at the wheel
+        diag, probe_row = bridge.residual_flexibility(n_wheel, n_probe)
+        rows = np.arange(nb)
+        g[rows, rows] += diag
+        gp[rows, rows] += probe_row
     return Crossing(
         bridge=bridge,
         speed=speed,
@@ -165,6 +168,41 @@ def crossing(
         probe_x=float(probe),
         probe_influence=gp,
     )
+
+
+def influence_matrices(
+    phi: np.ndarray, phi_probe: np.ndarray, h: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Influence matrices on a crossing from the modal impulse responses.
+
+    ``G[k, i] = sum_j phi[k, j] h[k - i, j] phi[i, j]`` for ``k >= i`` (0 above the
+    diagonal): the displacement under the wheel at step k per unit contact force at
+    step i; ``Gp`` the same with ``phi_probe[j]`` in place of ``phi[k, j]``.
+
+    Parameters
+    ----------
+    phi : ndarray (nb, m)
+        Mode shapes at the wheel positions of the steps on the bridge.
+    phi_probe : ndarray (m,)
+        Mode shapes at the probe point.
+    h : ndarray (nb, m)
+        Newmark impulse responses (:func:`bdpd.newmark.modal_impulse_response`).
+
+    Notes
+    -----
+    Summed lag by lag: the entries ``(i + d, i)`` of lag ``d`` are a strided slice of
+    the flattened matrix, so each lag costs two array products and no fancy indexing.
+    """
+    nb, m = phi.shape
+    g = np.zeros((nb, nb))
+    gp = np.zeros((nb, nb))
+    g_flat, gp_flat = g.ravel(), gp.ravel()
+    for d in range(nb):
+        a = phi[: nb - d] * h[d]  # phi[i, j] h[d, j]
+        diag = slice(d * nb, None, nb + 1)  # flat positions of (i + d, i)
+        g_flat[diag] = np.einsum("ij,ij->i", phi[d:], a)
+        gp_flat[diag] = a @ phi_probe
+    return g, gp
 
 
 @dataclass(frozen=True, eq=False)

@@ -101,3 +101,42 @@ def test_unknown_solver_rejected(reference_crossing):
         simulate_pass(
             reference_crossing, QuarterCar(), SmoothProfile(), solver="monolithic"
         )
+
+
+def test_truncated_modes_with_static_correction_match_full_model():
+    """The studies' default (20 modes + static correction) against all 200 modes."""
+    from bdpd.inversion import apparent_profile
+    from bdpd.road import iso8608_profile
+    from bdpd.simulation import beam_damage
+
+    road = iso8608_profile(-101, 11, road_class="A", seed=3)
+    car = QuarterCar()
+    out = {}
+    for modes in (None, 20):
+        for depth in (0.0, 0.2):
+            bridge = beam_bridge(
+                span=10, modes=modes, damage=beam_damage(span=10, depth=depth)
+            )
+            res = simulate_pass(crossing(bridge), car, road)
+            ap = apparent_profile(
+                res.body_acceleration,
+                res.axle_acceleration,
+                vehicle=car,
+                dt=1e-3,
+                true_state=res.initial_state,
+            )
+            out[modes, depth] = res, ap
+    for depth in (0.0, 0.2):
+        full, trunc = out[None, depth][0], out[20, depth][0]
+        for name in (
+            "bridge_displacement",
+            "axle_acceleration",
+            "body_acceleration",
+            "probe_displacement",
+        ):
+            assert (
+                max_relative_error(getattr(trunc, name), getattr(full, name)) < 2e-6
+            ), name
+    bd = {m: out[m, 0.2][1] - out[m, 0.0][1] for m in (None, 20)}
+    assert np.max(np.abs(bd[20] - bd[None])) < 1e-9  # BDPD peak ~3e-4 m
+    assert beam_bridge(span=10, modes=20).truncated

@@ -36,7 +36,7 @@ properties:
           elements_y: {description: "Plate elements across the width.", type: integer, minimum: 1, default: 10}
           damping_ratio: {description: "Rayleigh damping ratio fitted on modes 1-2 (unverified: not stated in the paper).", type: number, minimum: 0, exclusiveMaximum: 1, default: 0.03}
           poisson: {description: "Poisson ratio of the plate (low confidence).", type: number, minimum: 0, exclusiveMaximum: 0.5, default: 0.2}
-          modes: {description: "Modes kept in the bridge model; null = all (the full FE model).", type: [integer, "null"], minimum: 1, default: null}
+          modes: {description: "Modes kept in the bridge model, the rest by a static correction (20: displacement within 1e-6 of the full FE model); null = all modes.", type: [integer, "null"], minimum: 1, default: 20}
       vehicle:
         type: object
         additionalProperties: false
