@@ -18,8 +18,17 @@ from bdpd.damage import SampledStiffness
 from bdpd.dataset import bdpd_dataset
 from bdpd.difference import bdpd, common_grid, indicators
 from bdpd.io import read_columns, write_netcdf
+from bdpd.plate import BRIDGES as PLATE_BRIDGES
+from bdpd.plate import TRACK_FRACTION
 from bdpd.road import ISO_CLASSES, SampledProfile, SmoothProfile, iso8608_profile
-from bdpd.simulation import beam_bridge, beam_damage, measure
+from bdpd.simulation import (
+    beam_bridge,
+    beam_damage,
+    measure,
+    plate_bridge,
+    plate_bridge_damage,
+    wheel_track,
+)
 from bdpd.vbi import SOLVERS, crossing
 
 
@@ -55,6 +64,12 @@ positive_int = _number(lambda v: v >= 1, "a whole number >= 1", int)
 def _add_bridge_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("bridge")
     g.add_argument(
+        "--model",
+        choices=("beam", "plate"),
+        default="beam",
+        help="bridge FE model: 1-D beam or 2-D ACM plate (default beam)",
+    )
+    g.add_argument(
         "--span",
         type=positive,
         default=10.0,
@@ -63,8 +78,26 @@ def _add_bridge_options(p: argparse.ArgumentParser) -> None:
     g.add_argument(
         "--elements",
         type=positive_int,
-        default=100,
-        help="number of beam elements (default 100)",
+        default=None,
+        help="number of beam elements (default 100; beam only)",
+    )
+    g.add_argument(
+        "--elements-x",
+        type=positive_int,
+        default=None,
+        help="plate elements along the span (default 20; plate only)",
+    )
+    g.add_argument(
+        "--elements-y",
+        type=positive_int,
+        default=None,
+        help="plate elements across the width (default 10; plate only)",
+    )
+    g.add_argument(
+        "--poisson",
+        type=_number(lambda v: 0 <= v < 0.5, "a Poisson ratio in [0, 0.5)"),
+        default=None,
+        help="Poisson's ratio of the plate (default 0.2, low confidence; plate only)",
     )
     g.add_argument(
         "--damping-ratio",
@@ -85,13 +118,48 @@ def _add_bridge_options(p: argparse.ArgumentParser) -> None:
         help="crack position as a fraction of the span (default 0.7)",
     )
     g.add_argument(
+        "--damage-width",
+        metavar="BAND",
+        default=None,
+        help="plate only: transverse extent of the crack, full (default), "
+        "third-K (K = 1..3), tenth-K (1..10), thirtieth-K (1..30), counted from "
+        "the edge the track is measured from, or Y0:Y1 in metres "
+        "(write --damage-width=Y0:Y1 if Y0 is negative)",
+    )
+    g.add_argument(
         "--stiffness-factor-file",
         metavar="CSV",
-        help="EI(x)/EI0 field, columns x_m,factor (instead of --damage)",
+        help="EI(x)/EI0 field, columns x_m,factor (instead of --damage; "
+        "full width on a plate)",
     )
 
 
+_PLATE_ONLY = ("elements_x", "elements_y", "poisson", "track")
+
+
+def _check_model_options(args) -> None:
+    """Options of the other model are errors, not silently ignored."""
+    if args.model == "beam":
+        for name in _PLATE_ONLY:
+            if getattr(args, name, None) is not None:
+                option = "--" + name.replace("_", "-")
+                raise UsageError(
+                    f"{option} applies to the plate model only (add --model plate)"
+                )
+        if args.damage_width is not None and args.damage_width.strip() != "full":
+            raise UsageError(
+                "--damage-width applies to the plate model only (a beam crack "
+                "always spans the full width; add --model plate)"
+            )
+    elif args.elements is not None:
+        raise UsageError(
+            "--elements applies to the beam model only; the plate takes "
+            "--elements-x and --elements-y"
+        )
+
+
 def _bridge(args) -> object:
+    _check_model_options(args)
     stiffness = None
     if args.stiffness_factor_file:
         try:
@@ -101,18 +169,63 @@ def _bridge(args) -> object:
             raise UsageError(f"--stiffness-factor-file: {err}") from None
         if args.damage > 0:
             raise UsageError("--damage and --stiffness-factor-file are exclusive")
+    if args.model == "plate":
+        return _plate(args, stiffness)
     try:
         damage = beam_damage(
             span=args.span, depth=args.damage, at=args.damage_at, stiffness=stiffness
         )
         return beam_bridge(
             span=args.span,
-            elements=args.elements,
+            elements=100 if args.elements is None else args.elements,
             damping_ratio=args.damping_ratio,
             damage=damage,
         )
     except ValueError as err:
         raise UsageError(f"--span/--elements/--damage: {err}") from None
+
+
+def _plate(args, stiffness) -> object:
+    if float(args.span) not in PLATE_BRIDGES:
+        raise UsageError(
+            f"--span: the plate model has Table 2 presets (width, thickness) only "
+            f"for spans {', '.join(f'{s:g}' for s in sorted(PLATE_BRIDGES))} m, "
+            f"got {args.span:g}"
+        )
+    band = "full" if args.damage_width is None else args.damage_width
+    try:
+        damage = plate_bridge_damage(
+            span=args.span,
+            depth=args.damage,
+            at=args.damage_at,
+            band=band,
+            stiffness=stiffness,
+        )
+    except ValueError as err:
+        raise UsageError(f"--damage-width: {err}") from None
+    try:
+        return plate_bridge(
+            span=args.span,
+            elements_x=20 if args.elements_x is None else args.elements_x,
+            elements_y=10 if args.elements_y is None else args.elements_y,
+            poisson=0.2 if args.poisson is None else args.poisson,
+            damping_ratio=args.damping_ratio,
+            damage=damage,
+        )
+    except ValueError as err:
+        raise UsageError(
+            f"--span/--elements-x/--elements-y/--poisson/--damage: {err}"
+        ) from None
+
+
+def _track(args, bridge) -> float | None:
+    """Transverse wheel position [m] of a plate pass (None for a beam)."""
+    if args.model != "plate":
+        return None
+    try:
+        return wheel_track(bridge, TRACK_FRACTION if args.track is None else args.track)
+    except ValueError as err:
+        raise UsageError(f"--track: {err}") from None
 
 
 def _road(args):
@@ -154,7 +267,13 @@ def cmd_frequencies(args) -> int:
 def cmd_simulate(args) -> int:
     bridge = _bridge(args)
     road = _road(args)
-    cross = crossing(bridge, speed=args.speed, approach=args.approach, dt=args.dt)
+    cross = crossing(
+        bridge,
+        speed=args.speed,
+        approach=args.approach,
+        dt=args.dt,
+        track=_track(args, bridge),
+    )
     ds = measure(cross, road=road, solver=args.solver, tol=args.tol)
     write_netcdf(ds, args.output)
     print(f"wrote {args.output} ({ds.sizes['time']} samples)", file=sys.stderr)
@@ -226,7 +345,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"bdpd {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    p = sub.add_parser("frequencies", help="natural frequencies of a beam bridge")
+    p = sub.add_parser(
+        "frequencies", help="natural frequencies of a beam or plate bridge"
+    )
     _add_bridge_options(p)
     p.add_argument(
         "--modes",
@@ -277,6 +398,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     g.add_argument(
         "--dt", type=positive, default=0.001, help="time step [s] (default 0.001)"
+    )
+    g.add_argument(
+        "--track",
+        type=fraction,
+        default=None,
+        help="plate only: transverse wheel position as a fraction of the deck "
+        "width B from the edge y = 0 (default 0.35, paper Fig. 8)",
     )
     g.add_argument(
         "--solver",

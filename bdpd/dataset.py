@@ -6,6 +6,7 @@ import numpy as np
 import xarray as xr
 
 from bdpd import __version__
+from bdpd.plate import TRACK_FRACTION
 from bdpd.vbi import PassResult
 
 _PASS_VARIABLES = {
@@ -67,6 +68,24 @@ def _jsonable(obj):
     raise TypeError(f"not JSON-serialisable: {type(obj).__name__}")
 
 
+def _with_track(inputs: dict) -> tuple[dict, dict]:
+    """Inputs with the wheel's transverse position resolved, and its flat attributes.
+
+    For a plate bridge, ``track`` [m from the edge y = 0] (None in the crossing means
+    the model's default, 0.35 B) is written out, with ``track_fraction`` = track / B;
+    a beam has no transverse position and gets no track attributes.
+    """
+    bridge = inputs.get("bridge", {})
+    if bridge.get("model") != "plate":
+        return inputs, {}
+    width = float(bridge["width"])
+    track = inputs.get("track")
+    fraction = float(bridge.get("default_track", TRACK_FRACTION))
+    y = fraction * width if track is None else float(track)
+    out = {**inputs, "track": y, "track_fraction": y / width}
+    return out, {"track_y": y, "track_fraction": y / width, "deck_width": width}
+
+
 def pass_dataset(
     result: PassResult, apparent_profile: np.ndarray, *, attrs: dict | None = None
 ) -> xr.Dataset:
@@ -75,6 +94,9 @@ def pass_dataset(
     Dimension ``time``; coordinates ``time`` [s] and ``x`` [m, wheel position from the
     bridge start, negative on the approach]; CF ``units`` and ``long_name`` on every
     variable; inputs as a JSON string attribute ``inputs`` plus a few flat attributes.
+    For a plate bridge these include the wheel's transverse position ``track_y`` [m
+    from the deck edge y = 0], ``track_fraction`` (of the deck width) and
+    ``deck_width`` [m]; ``inputs`` then holds ``track`` [m] and ``track_fraction``.
     """
     data_vars = {
         name: ("time", getattr(result, attr), {"units": units, "long_name": long_name})
@@ -97,7 +119,8 @@ def pass_dataset(
             "flag_values": np.array([0, 1], dtype=np.int8),
         },
     )
-    bridge = result.inputs["bridge"]
+    inputs, track_attrs = _with_track(result.inputs)
+    bridge = inputs["bridge"]
     damage = bridge.get("damage", {})
     ds = xr.Dataset(
         data_vars,
@@ -126,7 +149,9 @@ def pass_dataset(
             "solver": result.solver,
             "iterations": int(result.iterations),
             "contact_loss_samples": int(result.contact_lost.sum()),
-            "inputs": _json(result.inputs),
+            "bridge_model": str(bridge.get("model", "beam")),
+            **track_attrs,
+            "inputs": _json(inputs),
             **(attrs or {}),
         },
     )

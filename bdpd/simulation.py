@@ -15,6 +15,13 @@ from bdpd.damage import SampledStiffness, StiffnessFactor, sinha_crack
 from bdpd.dataset import pass_dataset
 from bdpd.inversion import apparent_profile
 from bdpd.modal import ModalBridge, modal_bridge
+from bdpd.plate import (
+    TRACK_FRACTION,
+    PlateDamage,
+    PlateModel,
+    plate_damage,
+    plate_model,
+)
 from bdpd.road import RoadProfile, SmoothProfile
 from bdpd.vbi import Crossing, crossing, simulate_pass
 from bdpd.vehicle import QuarterCar
@@ -58,6 +65,91 @@ def beam_bridge(
     """Beam bridge in modal coordinates (Table 2 section by default)."""
     fe = beam_model(span=span, elements=elements, damage=damage, **section)
     return modal_bridge(fe, damping_ratio=damping_ratio, modes=modes)
+
+
+def plate_bridge_damage(
+    *,
+    span: float,
+    depth: float = 0.0,
+    at: float = 0.7,
+    band="full",
+    width: float | None = None,
+    section_depth: float | None = None,
+    stiffness: SampledStiffness | None = None,
+) -> PlateDamage | SampledStiffness | None:
+    """Damage of a plate bridge: a Sinha crack across the strip ``band``, or a field.
+
+    ``band`` is one of :func:`bdpd.plate.plate_damage`'s bands: ``"full"``,
+    ``"third-K"``, ``"tenth-K"``, ``"thirtieth-K"`` (the K-th strip counted from the
+    edge y = 0 that the wheel track is measured from), ``"Y0:Y1"`` or ``(y0, y1)`` in
+    metres. It is checked even when ``depth`` is 0 (then None is returned).
+    ``stiffness`` (a sampled EI(x)/EI0 field, applied over the full width) excludes a
+    crack ``depth > 0`` and a band other than ``"full"``.
+    """
+    depth = _checks.in_range("damage depth", depth, 0.0, 1.0, closed_high=False)
+    _checks.in_range("damage position (fraction of span)", at, 0.0, 1.0)
+    # resolve (and so check) the band whatever the depth: a bad band is an error
+    damage = plate_damage(
+        depth, span=span, section_depth=section_depth, width=width, at=at, band=band
+    )
+    if stiffness is not None:
+        if depth > 0:
+            raise ValueError(
+                "give either a crack depth or a stiffness-factor field, not both"
+            )
+        full = damage.width is not None and (
+            damage.y0 == 0.0 and damage.y1 >= damage.width * (1 - 1e-12)
+        )
+        if not full:
+            raise ValueError(
+                "a stiffness-factor field acts over the full width: leave the damage "
+                f"band at 'full', got {band!r}"
+            )
+        return stiffness
+    return damage if depth > 0 else None
+
+
+def plate_bridge(
+    *,
+    span: float = 10.0,
+    elements_x: int = 20,
+    elements_y: int = 10,
+    poisson: float = 0.2,
+    damping_ratio: float = 0.03,
+    damage=None,
+    modes: int | None = None,
+    **plate,
+) -> ModalBridge:
+    """Plate bridge in modal coordinates (Table 2 width and thickness by default).
+
+    ``plate`` passes further arguments to :func:`bdpd.plate.plate_model` (``width``,
+    ``thickness``, ``support``, ``youngs_modulus``, ...). Build the crossing with the
+    wheel path, e.g. ``crossing(bridge, track=wheel_track(bridge, 0.35))``.
+    """
+    fe = plate_model(
+        span=span,
+        elements_x=elements_x,
+        elements_y=elements_y,
+        poisson=poisson,
+        damage=damage,
+        **plate,
+    )
+    return modal_bridge(fe, damping_ratio=damping_ratio, modes=modes)
+
+
+def wheel_track(bridge: ModalBridge, fraction: float = TRACK_FRACTION) -> float:
+    """Transverse wheel position y [m] at ``fraction`` of the deck width B.
+
+    Measured from the long edge y = 0 (the edge the damage bands are counted from);
+    the paper's track is 0.35 B. Raises ValueError for a beam (no width) or a
+    fraction outside [0, 1] (off the deck).
+    """
+    if not isinstance(bridge.fe, PlateModel):
+        raise ValueError(
+            "a beam bridge has no transverse position: the track needs a plate bridge"
+        )
+    fraction = _checks.in_range("track (fraction of the deck width)", fraction, 0, 1)
+    return fraction * bridge.fe.width
 
 
 def measure(
@@ -112,4 +204,12 @@ def measure(
     return pass_dataset(result, ap, attrs={"inversion": json.dumps(inversion)})
 
 
-__all__ = ["beam_bridge", "beam_damage", "crossing", "measure"]
+__all__ = [
+    "beam_bridge",
+    "beam_damage",
+    "crossing",
+    "measure",
+    "plate_bridge",
+    "plate_bridge_damage",
+    "wheel_track",
+]

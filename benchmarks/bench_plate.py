@@ -1,0 +1,102 @@
+"""Benchmark: one forward pass + apparent profile over the 10 m plate bridge.
+
+Paper §6 case: 10 m plate (Table 2: B = 4.04 m, t = 0.51 m), 20 x 10 ACM elements
+(649 free DOFs, all modes kept), 3 % Rayleigh damping, wheel at 0.35 B, ISO 8608
+class A road, 100 m approach, 25 m/s, dt = 1 ms (4401 samples). Reports medians of
+repeated runs:
+
+* setup: plate FE assembly, eigen-analysis (all modes) and the crossing's influence
+  matrices on the wheel path;
+* pass: VBI + inversion with the model reused, for each solver.
+
+Usage: ``python benchmarks/bench_plate.py [--repeat 21] [--json]``. Timings are not
+asserted anywhere in the tests. OpenBLAS threads can be set with the usual
+``OPENBLAS_NUM_THREADS``; the value in effect is reported.
+"""
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import time
+
+import numpy as np
+import scipy
+
+from bdpd.inversion import apparent_profile
+from bdpd.modal import modal_bridge
+from bdpd.plate import plate_model
+from bdpd.road import iso8608_profile
+from bdpd.simulation import wheel_track
+from bdpd.vbi import crossing, simulate_pass
+from bdpd.vehicle import QuarterCar
+
+
+def median_ms(fn, repeat: int) -> float:
+    fn()  # warm up
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return 1e3 * statistics.median(times)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=21)
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+
+    car = QuarterCar()
+    road = iso8608_profile(-101.0, 11.0, road_class="A", seed=1)
+    setup_assembly = median_ms(lambda: plate_model(span=10), args.repeat)
+    fe = plate_model(span=10)
+    setup_eigen = median_ms(lambda: modal_bridge(fe), args.repeat)
+    bridge = modal_bridge(fe)
+    track = wheel_track(bridge, 0.35)
+    setup_crossing = median_ms(lambda: crossing(bridge, track=track), args.repeat)
+    cross = crossing(bridge, track=track)
+
+    def one_pass(solver):
+        res = simulate_pass(cross, car, road, solver=solver)
+        ap = apparent_profile(
+            res.body_acceleration,
+            res.axle_acceleration,
+            vehicle=car,
+            dt=cross.dt,
+            true_state=res.initial_state,
+        )
+        return res, ap
+
+    res, ap = one_pass("coupled")
+    identity = float(np.max(np.abs(ap - res.road_profile - res.bridge_displacement)))
+    result = {
+        "case": "10 m plate, 20 x 10 ACM elements, track 0.35 B, ISO A, "
+        "100 m approach, 25 m/s, dt 1 ms",
+        "samples": int(cross.steps),
+        "samples_on_bridge": int(cross.steps - cross.first_on_bridge),
+        "modes": int(bridge.omega.size),
+        "setup_assembly_ms": setup_assembly,
+        "setup_eigen_ms": setup_eigen,
+        "setup_crossing_ms": setup_crossing,
+        "setup_total_ms": setup_assembly + setup_eigen + setup_crossing,
+        "pass_coupled_ms": median_ms(lambda: one_pass("coupled"), args.repeat),
+        "pass_iterative_ms": median_ms(lambda: one_pass("iterative"), args.repeat),
+        "ap_identity_error_m": identity,
+        "machine": f"{platform.machine()}, {os.cpu_count()} cores, "
+        f"Python {platform.python_version()}, numpy {np.__version__}, "
+        f"scipy {scipy.__version__}, "
+        f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}, "
+        f"load average {os.getloadavg()[0]:.1f}",
+    }
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        for k, v in result.items():
+            print(f"{k:20s} {v:.3g}" if isinstance(v, float) else f"{k:20s} {v}")
+
+
+if __name__ == "__main__":
+    main()
