@@ -194,3 +194,80 @@ def draw_scatter(
             if j == 0:
                 ax.set_ylabel(LABELS.get(o, o), fontsize="small")
     return [_save(fig, outputs["figure"])]
+
+
+def draw_detection(
+    ds: xr.Dataset, *, study=None, outputs: Mapping[str, str]
+) -> list[str]:
+    """ROC curves, POD vs depth and POD vs passes of a detection study."""
+    sns.set_theme(style="whitegrid")
+    indices = list(ds["index"].values)
+    depths = ds.depth.values
+    passes = ds.passes.values
+    written = []
+    fig, axes = plt.subplots(
+        len(indices),
+        len(passes),
+        figsize=(3.2 * len(passes), 3.0 * len(indices)),
+        squeeze=False,
+    )
+    palette = sns.color_palette("rocket_r", len(depths))
+    for a, index in enumerate(indices):
+        for b, n in enumerate(passes):
+            ax = axes[a][b]
+            for c, d in enumerate(depths[1:], start=1):
+                ax.plot(
+                    ds.far,
+                    ds.roc.sel(index=index, passes=n, depth=d),
+                    color=palette[c],
+                    label=f"{100 * d:.0f} %",
+                )
+            ax.plot([0, 1], [0, 1], color="0.6", ls=":", lw=0.8)
+            ax.set_title(f"{index}, {n} pass(es)", fontsize="small")
+            ax.set_xlabel("false-alarm rate")
+            ax.set_ylabel("POD")
+    axes[0][-1].legend(title="crack depth", fontsize="x-small")
+    written.append(_save(fig, outputs["roc"]))
+
+    fig, axes = plt.subplots(
+        1, len(indices), figsize=(4.5 * len(indices), 3.6), squeeze=False
+    )
+    pal = sns.color_palette("viridis", len(passes))
+    for a, index in enumerate(indices):
+        ax = axes[0][a]
+        for b, n in enumerate(passes):
+            d = ds.sel(index=index, passes=n)
+            ax.plot(100 * depths, d.pod, marker="o", color=pal[b], label=f"{n}")
+            ax.fill_between(
+                100 * depths, d.pod_low, d.pod_high, color=pal[b], alpha=0.2
+            )
+        ax.axhline(float(ds.attrs["pod_target"]), color="k", ls="--", lw=0.8)
+        ax.set_xlabel("crack depth [% of H]")
+        ax.set_ylabel(
+            f"POD at {100 * float(ds.attrs['false_alarm_target']):.0f} % false alarms"
+        )
+        ax.set_title(index)
+        ax.set_ylim(0, 1.02)
+    axes[0][-1].legend(title="passes per state", fontsize="x-small")
+    written.append(_save(fig, outputs["pod_depth"]))
+
+    fig, axes = plt.subplots(
+        1, len(indices), figsize=(4.5 * len(indices), 3.6), squeeze=False
+    )
+    for a, index in enumerate(indices):
+        ax = axes[0][a]
+        for c, dep in enumerate(depths[1:], start=1):
+            d = ds.sel(index=index, depth=dep)
+            ax.plot(
+                passes, d.pod, marker="o", color=palette[c], label=f"{100 * dep:.0f} %"
+            )
+            ax.fill_between(passes, d.pod_low, d.pod_high, color=palette[c], alpha=0.15)
+        ax.axhline(float(ds.attrs["pod_target"]), color="k", ls="--", lw=0.8)
+        ax.set_xscale("log", base=2)
+        ax.set_xlabel("passes per state")
+        ax.set_ylabel("POD")
+        ax.set_title(index)
+        ax.set_ylim(0, 1.02)
+    axes[0][-1].legend(title="crack depth", fontsize="x-small")
+    written.append(_save(fig, outputs["pod_passes"]))
+    return written

@@ -47,10 +47,40 @@ from bdpd.scenario import DEFAULTS, GRID_POINTS, OUTPUTS, ModelCache, resolve, r
 from bdpd.scenario import scenario_carpet as _scenario_carpet
 from bdpd.transverse import DEFAULT_COVERAGE, DEFAULT_SIGMA, laplace_scale
 
-DESIGNS = ("cartesian", "monte_carlo", "sobol")
+DESIGNS = ("cartesian", "monte_carlo", "sobol", "detection")
 STUDY_KEYS = {
-    "cartesian": {"design", "levels", "replicates", "outputs", "realisations", "model"},
-    "monte_carlo": {"design", "samples", "factors", "outputs", "realisations", "model"},
+    "detection": {
+        "design",
+        "depths",
+        "pairs",
+        "passes",
+        "false_alarm_rate",
+        "pod_target",
+        "bootstrap",
+        "uncertainty",
+        "signature_depth",
+        "model",
+        "outputs",
+        "chunk_size",
+    },
+    "cartesian": {
+        "design",
+        "levels",
+        "replicates",
+        "outputs",
+        "realisations",
+        "model",
+        "chunk_size",
+    },
+    "monte_carlo": {
+        "design",
+        "samples",
+        "factors",
+        "outputs",
+        "realisations",
+        "model",
+        "chunk_size",
+    },
     "sobol": {
         "design",
         "n_base",
@@ -60,6 +90,7 @@ STUDY_KEYS = {
         "realisations",
         "model",
         "num_resamples",
+        "chunk_size",
     },
 }
 DISTRIBUTIONS = {
@@ -110,6 +141,8 @@ def validate_study(name: str, study: Mapping, defaults: Mapping | None = None) -
             f"allowed: {', '.join(sorted(STUDY_KEYS[design] | sections))}"
         )
     model = out.setdefault("model", "pair")
+    if "chunk_size" in study:
+        out["chunk_size"] = _whole(where, "chunk_size", study["chunk_size"])
     if model not in MODELS:
         raise StudyError(
             f"{where}.model must be one of {', '.join(MODELS)}, got {model!r}"
@@ -121,6 +154,8 @@ def validate_study(name: str, study: Mapping, defaults: Mapping | None = None) -
             resolve(merge_scenario(defaults or {}, overrides))
         except ValueError as err:
             raise StudyError(f"{where}: {err}") from None
+    if design == "detection":
+        return _validate_detection(where, study, out)
     if design == "cartesian":
         levels = study.get("levels")
         if not isinstance(levels, Mapping) or not levels:
@@ -187,6 +222,86 @@ def validate_study(name: str, study: Mapping, defaults: Mapping | None = None) -
             f"{where}.outputs: unknown {', '.join(map(str, bad))}; allowed: {', '.join(allowed_outputs)}"
         )
     out["outputs"] = list(outputs)
+    return out
+
+
+def _validate_detection(where: str, study: Mapping, out: dict) -> dict:
+    if out["model"] != "pair":
+        raise StudyError(f"{where}.model must be pair for a detection design")
+    depths = study.get("depths", [0.0, 0.1, 0.2, 0.3, 0.4, 0.5])
+    if (
+        not isinstance(depths, Sequence)
+        or isinstance(depths, str)
+        or not depths
+        or any(
+            isinstance(d, bool) or not isinstance(d, int | float) or not 0 <= d < 1
+            for d in depths
+        )
+    ):
+        raise StudyError(f"{where}.depths must be a list of crack depths in [0, 1)")
+    if 0 not in depths:
+        raise StudyError(
+            f"{where}.depths must include 0 (healthy vs healthy campaigns give the false alarms)"
+        )
+    if sorted(set(depths)) != list(depths):
+        raise StudyError(f"{where}.depths must be increasing without repeats")
+    out["depths"] = [float(d) for d in depths]
+    out["pairs"] = _whole(where, "pairs", study.get("pairs", 2000))
+    passes = study.get("passes", [1])
+    if not isinstance(passes, Sequence) or isinstance(passes, str) or not passes:
+        raise StudyError(f"{where}.passes must be a list of whole numbers >= 1")
+    out["passes"] = [_whole(where, "passes", n) for n in passes]
+    for key, default in (("false_alarm_rate", 0.05), ("pod_target", 0.9)):
+        v = study.get(key, default)
+        if isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v < 1:
+            raise StudyError(f"{where}.{key} must be in (0, 1), got {v!r}")
+        out[key] = float(v)
+    out["bootstrap"] = _whole(where, "bootstrap", study.get("bootstrap", 200))
+    sig = study.get("signature_depth", 0.2)
+    if isinstance(sig, bool) or not isinstance(sig, int | float) or not 0 < sig < 1:
+        raise StudyError(f"{where}.signature_depth must be in (0, 1), got {sig!r}")
+    out["signature_depth"] = float(sig)
+    unc = dict(study.get("uncertainty") or {})
+    unknown = set(unc) - {"truck_sd", "wander_sigma", "coverage"}
+    if unknown:
+        raise StudyError(
+            f"{where}.uncertainty: unknown key(s) {', '.join(sorted(unknown))}; "
+            "allowed: truck_sd, wander_sigma, coverage"
+        )
+    truck_sd = unc.get("truck_sd", 0.1)
+    if (
+        isinstance(truck_sd, bool)
+        or not isinstance(truck_sd, int | float)
+        or truck_sd < 0
+    ):
+        raise StudyError(f"{where}.uncertainty.truck_sd must be >= 0, got {truck_sd!r}")
+    wander = unc.get("wander_sigma", 0.25)
+    if wander is not None and (
+        isinstance(wander, bool) or not isinstance(wander, int | float) or wander <= 0
+    ):
+        raise StudyError(
+            f"{where}.uncertainty.wander_sigma must be > 0 or null, got {wander!r}"
+        )
+    coverage = unc.get("coverage", DEFAULT_COVERAGE)
+    if not isinstance(coverage, int | float) or not 0 < coverage < 1:
+        raise StudyError(
+            f"{where}.uncertainty.coverage must be in (0, 1), got {coverage!r}"
+        )
+    out["uncertainty"] = {
+        "truck_sd": float(truck_sd),
+        "wander_sigma": wander,
+        "coverage": float(coverage),
+    }
+    from bdpd.detection import INDICES
+
+    outputs = study.get("outputs", list(INDICES))
+    bad = [o for o in outputs if o not in INDICES]
+    if bad or not outputs:
+        raise StudyError(
+            f"{where}.outputs: allowed {', '.join(INDICES)}, got {outputs!r}"
+        )
+    out["outputs"] = list(outputs)
+    out["realisations"] = "per_sample"
     return out
 
 
@@ -267,11 +382,15 @@ def study_scenario(defaults: Mapping, study: Mapping) -> dict:
 
 def factor_names(study: Mapping) -> list[str]:
     """The varied parameter paths of a study, in order."""
+    if study["design"] == "detection":
+        return ["damage.depth", "passes", "pair"]
     return list(study["levels"] if study["design"] == "cartesian" else study["factors"])
 
 
 def n_evaluations(study: Mapping) -> int:
     """Number of model evaluations (pairs of passes) of a validated study."""
+    if study["design"] == "detection":
+        return len(study["depths"]) * len(study["passes"]) * study["pairs"]
     if study["design"] == "cartesian":
         return math.prod(len(v) for v in study["levels"].values()) * study["replicates"]
     if study["design"] == "monte_carlo":
@@ -343,7 +462,10 @@ def design_table(name: str, study: Mapping, *, seed: int) -> xr.Dataset:
     names = factor_names(study)
     design = study["design"]
     u = None
-    if design == "cartesian":
+    if design == "detection":
+        combos = list(product(study["depths"], study["passes"], range(study["pairs"])))
+        values = {p: [c[i] for c in combos] for i, p in enumerate(names)}
+    elif design == "cartesian":
         combos = list(product(*study["levels"].values()))
         combos = [c for c in combos for _ in range(study["replicates"])]
         values = {p: [c[i] for c in combos] for i, p in enumerate(names)}
@@ -434,6 +556,10 @@ def evaluate_rows(
     outputs, ``failed = 1`` and its error message; the Sobol analysis refuses such a
     dataset. Progress (rows done / total, rate) goes to ``log`` every ``every`` s.
     """
+    if study["design"] == "detection":
+        return evaluate_detection_rows(
+            name, study, defaults, design, rows, seed=seed, log=log, every=every
+        )
     names = factor_names(study)
     outputs = study["outputs"]
     n = len(rows)
@@ -556,6 +682,214 @@ def evaluate_rows(
             "pass": ["baseline", "monitoring"],
         },
         attrs={"study": name, "bdpd_version": __version__},
+    )
+    return ds
+
+
+def evaluate_detection_rows(
+    name: str,
+    study: Mapping,
+    defaults: Mapping,
+    design: xr.Dataset,
+    rows: range,
+    *,
+    seed: int,
+    log: Callable[[str], None] = print,
+    every: float = 5.0,
+) -> xr.Dataset:
+    """Campaign damage indices for rows of a detection design (see :mod:`bdpd.detection`)."""
+    from bdpd.detection import TrackResponses, Uncertainty, campaign_index, signature
+    from bdpd.vehicle import PROPERTY_NAMES, QuarterCar
+
+    base = resolve(study_scenario(defaults, study))
+    if base["bridge"]["model"] != "beam":
+        raise StudyError(f"studies.{name}: detection designs run on beam bridges")
+    cache = ModelCache(max_size=len(study["depths"]) + 2)
+    carpet = _scenario_carpet(base, seed=_child(study_seed(seed, name), ROAD_STREAM))
+    vehicle = QuarterCar(**{k: base["vehicle"][k] for k in PROPERTY_NAMES})
+    _, sig = signature(base, depth=study["signature_depth"], cache=cache)
+    unc = Uncertainty(**study["uncertainty"])
+    responses: dict[float, TrackResponses] = {}
+
+    def track_responses(depth: float) -> TrackResponses:
+        if depth not in responses:
+            s = {k: dict(v) for k, v in base.items()}
+            s["damage"]["depth"] = depth
+            cross = cache.crossing(s, damaged=depth > 0, track=None)
+            responses[depth] = TrackResponses(
+                cross, vehicle, carpet, base["solver"]["method"], base["solver"]["tol"]
+            )
+        return responses[depth]
+
+    n = len(rows)
+    values = {o: np.full(n, np.nan) for o in study["outputs"]}
+    t0 = last = time.perf_counter()
+    log(f"study {name}: evaluating campaigns {rows.start}..{rows.stop - 1} ({n} rows)")
+    depth_col = design["damage.depth"].values
+    passes_col = design["passes"].values
+    for i, row in enumerate(rows):
+        depth, passes = float(depth_col[row]), int(passes_col[row])
+        idx = campaign_index(
+            base,
+            healthy=track_responses(0.0),
+            current=track_responses(depth),
+            passes=passes,
+            uncertainty=unc,
+            signature_curve=sig,
+            seed=pair_seed(seed, name, row, "per_sample"),
+        )
+        for o in values:
+            values[o][i] = idx[o]
+        now = time.perf_counter()
+        if now - last >= every or i == n - 1:
+            log(f"{i + 1}/{n} rows done, {(i + 1) / (now - t0):.1f} rows/s")
+            last = now
+    data = {
+        o: (
+            "sample",
+            values[o],
+            {
+                "units": "m" if o == "bdpd_peak" else "1",
+                "long_name": f"damage index {o}",
+            },
+        )
+        for o in values
+    }
+    for p in factor_names(study):
+        data[p] = ("sample", design[p].values[list(rows)], design[p].attrs)
+    data["failed"] = (
+        "sample",
+        np.zeros(n, dtype=np.int8),
+        {"long_name": "evaluation failed (1 = yes)"},
+    )
+    return xr.Dataset(
+        data,
+        coords={"sample": np.asarray(list(rows))},
+        attrs={"study": name, "bdpd_version": __version__},
+    )
+
+
+def detection_dataset(samples: xr.Dataset, study: Mapping, *, seed: int) -> xr.Dataset:
+    """ROC, POD vs depth and passes, thresholds and bootstrap CIs of a detection study."""
+    from bdpd.detection import detection_statistics, passes_needed
+
+    check_finite(samples, study["outputs"])
+    boot_seed = _child(study_seed(seed, samples.attrs.get("study", "")), 3)
+    st = detection_statistics(
+        {o: samples[o].values for o in study["outputs"]},
+        samples["damage.depth"].values,
+        samples["passes"].values,
+        false_alarm_rate=study["false_alarm_rate"],
+        pod_target=study["pod_target"],
+        bootstrap=study["bootstrap"],
+        seed=boot_seed,
+    )
+    dims3 = ("index", "passes", "depth")
+    dims2 = ("index", "passes")
+    pct = "bootstrap 5 % / 95 % quantile of"
+    ds = xr.Dataset(
+        {
+            "pod": (
+                dims3,
+                st["pod"],
+                {
+                    "units": "1",
+                    "long_name": f"probability of detection at false-alarm rate {study['false_alarm_rate']}",
+                },
+            ),
+            "pod_low": (
+                dims3,
+                st["pod_low"],
+                {"units": "1", "long_name": f"{pct} POD (low)"},
+            ),
+            "pod_high": (
+                dims3,
+                st["pod_high"],
+                {"units": "1", "long_name": f"{pct} POD (high)"},
+            ),
+            "false_alarm_rate": (
+                dims2,
+                st["false_alarm"],
+                {
+                    "units": "1",
+                    "long_name": "realised false-alarm rate of the healthy campaigns",
+                },
+            ),
+            "threshold": (
+                dims2,
+                st["threshold"],
+                {"long_name": "alarm threshold of the index (index > threshold)"},
+            ),
+            "roc": (
+                (*dims3, "far"),
+                st["roc"],
+                {
+                    "units": "1",
+                    "long_name": "POD at the false-alarm rates of coordinate far (ROC)",
+                },
+            ),
+            "min_detectable_depth": (
+                dims2,
+                st["min_detectable"],
+                {
+                    "units": "1",
+                    "long_name": f"smallest crack depth with POD >= {study['pod_target']}",
+                    "allow_missing": 1,
+                },
+            ),
+            "min_detectable_depth_low": (
+                dims2,
+                st["min_detectable_low"],
+                {
+                    "units": "1",
+                    "long_name": f"{pct} the minimum detectable depth (low)",
+                    "allow_missing": 1,
+                },
+            ),
+            "min_detectable_depth_high": (
+                dims2,
+                st["min_detectable_high"],
+                {
+                    "units": "1",
+                    "long_name": f"{pct} the minimum detectable depth (high)",
+                    "allow_missing": 1,
+                },
+            ),
+            "passes_needed": (
+                ("index", "depth"),
+                passes_needed(st, pod_target=study["pod_target"]),
+                {
+                    "long_name": f"fewest passes per state with POD >= {study['pod_target']} (0: none of those tried)"
+                },
+            ),
+            "count": (dims3, st["count"], {"long_name": "campaigns"}),
+        },
+        coords={
+            "index": st["index"],
+            "passes": (
+                "passes",
+                st["passes"],
+                {"long_name": "passes per state (baseline and monitoring)"},
+            ),
+            "depth": (
+                "depth",
+                st["depth"],
+                {"units": "1", "long_name": "crack depth fraction (0 = healthy)"},
+            ),
+            "far": (
+                "far",
+                st["far_grid"],
+                {"units": "1", "long_name": "false-alarm rate"},
+            ),
+        },
+        attrs={
+            "study": samples.attrs.get("study", ""),
+            "bdpd_version": __version__,
+            "false_alarm_target": study["false_alarm_rate"],
+            "pod_target": study["pod_target"],
+            "bootstrap": study["bootstrap"],
+            "bootstrap_seed_entropy": str(boot_seed.entropy),
+        },
     )
     return ds
 

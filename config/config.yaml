@@ -58,3 +58,23 @@ studies:
       wander.baseline: {dist: blab_litzka}
       wander.monitoring: {dist: blab_litzka}
     outputs: [bdpd_peak, bdpd_at_damage, bdpd_rms, bdpd_error]
+
+  detection:                        # beyond the paper: POD and false alarms, single passes
+    design: detection
+    depths: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]
+    pairs: 2000                     # campaigns per depth
+    passes: [1]
+    false_alarm_rate: 0.05
+    pod_target: 0.9
+    uncertainty: {truck_sd: 0.1, wander_sigma: 0.25}
+    measurement: {snr_db: 60.0}
+    chunk_size: 2000
+
+  detection_passes:                 # beyond the paper: how many passes overcome wander?
+    design: detection
+    depths: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]
+    pairs: 200
+    passes: [1, 4, 16, 64, 256]
+    uncertainty: {truck_sd: 0.1, wander_sigma: 0.25}
+    measurement: {snr_db: 60.0}
+    chunk_size: 200

@@ -27,3 +27,11 @@ studies:
       inversion.tyre_stiffness: {dist: normal, mean: 1.0, sd: 0.1}
     outputs: [bdpd_peak, bdpd_error]
     num_resamples: 50
+  smoke_detection:
+    design: detection
+    depths: [0.0, 0.3]
+    pairs: 20
+    passes: [1, 2]
+    bootstrap: 20
+    chunk_size: 40
+    measurement: {snr_db: 60.0}

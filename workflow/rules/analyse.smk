@@ -29,3 +29,20 @@ rule summary:
         "../envs/bdpd.yaml"
     script:
         "../scripts/summary.py"
+
+
+rule detection:
+    input:
+        samples="results/{study}/samples.nc",
+    output:
+        detection="results/{study}/detection.nc",
+    params:
+        study=study_json,
+        seed=config["seed"],
+        code=CODE_VERSION,
+    log:
+        "logs/{study}/detection.log",
+    conda:
+        "../envs/bdpd.yaml"
+    script:
+        "../scripts/detection.py"

@@ -28,6 +28,11 @@ except ValueError as err:
 CHUNK_SIZE = config["chunk_size"]
 
 
+def chunk_size(name):
+    """Rows per evaluation job of a study: its own chunk_size, else the global one."""
+    return STUDIES[name].get("chunk_size", CHUNK_SIZE)
+
+
 def _code_version():
     """bdpd version plus a hash of its sources: editing bdpd reruns what depends on it."""
     import hashlib
@@ -46,7 +51,7 @@ for _name, _study in STUDIES.items():
     print(
         f"study {_name}: {_study['design']} design, "
         f"{n_evaluations(_study)} model evaluations in "
-        f"{n_chunks(_study, CHUNK_SIZE)} job(s) of <= {CHUNK_SIZE}",
+        f"{n_chunks(_study, chunk_size(_name))} job(s) of <= {chunk_size(_name)}",
         file=sys.stderr,
     )
 
@@ -65,15 +70,16 @@ def study_json(wildcards):
 
 
 def chunk_files(wildcards):
-    n = n_chunks(STUDIES[wildcards.study], CHUNK_SIZE)
+    n = n_chunks(STUDIES[wildcards.study], chunk_size(wildcards.study))
     return [f"results/{wildcards.study}/chunks/{i:04d}.nc" for i in range(n)]
 
 
 def chunk_rows(wildcards):
     """[start, stop) of the design rows of one chunk."""
     total = n_evaluations(STUDIES[wildcards.study])
-    start = int(wildcards.chunk) * CHUNK_SIZE
-    return [start, min(start + CHUNK_SIZE, total)]
+    size = chunk_size(wildcards.study)
+    start = int(wildcards.chunk) * size
+    return [start, min(start + size, total)]
 
 
 def studies_of(*designs):
@@ -84,6 +90,13 @@ def study_outputs(name):
     """Final outputs of one study: its dataset, analysis and figures."""
     study = STUDIES[name]
     out = [f"results/{name}/samples.nc"]
+    if study["design"] == "detection":
+        return out + [
+            f"results/{name}/detection.nc",
+            f"results/{name}/figures/roc.png",
+            f"results/{name}/figures/pod_depth.png",
+            f"results/{name}/figures/pod_passes.png",
+        ]
     if study["design"] == "sobol":
         out += [
             f"results/{name}/sobol.nc",
@@ -107,7 +120,7 @@ def evaluate_runtime(wildcards):
     study = STUDIES[wildcards.study]
     bridge = {**config["defaults"].get("bridge", {}), **study.get("bridge", {})}
     per_row_s = 1.0 if bridge.get("model", "beam") == "plate" else 0.1
-    return max(5, int(3 * CHUNK_SIZE * per_row_s / 60) + 5)
+    return max(5, int(3 * chunk_size(wildcards.study) * per_row_s / 60) + 5)
 
 
 def evaluate_mem_mb(wildcards):

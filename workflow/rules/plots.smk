@@ -93,3 +93,39 @@ rule plot_scatter:
         "../envs/bdpd.yaml"
     script:
         "../scripts/plot_scatter.py"
+
+
+rule plot_detection:
+    input:
+        detection="results/{study}/detection.nc",
+    output:
+        roc=report(
+            "results/{study}/figures/roc.png",
+            caption="../report/roc.rst",
+            category="Detection",
+            subcategory="{study}",
+            labels={"study": "{study}", "figure": "ROC"},
+        ),
+        pod_depth=report(
+            "results/{study}/figures/pod_depth.png",
+            caption="../report/pod_depth.rst",
+            category="Detection",
+            subcategory="{study}",
+            labels={"study": "{study}", "figure": "POD vs depth"},
+        ),
+        pod_passes=report(
+            "results/{study}/figures/pod_passes.png",
+            caption="../report/pod_passes.rst",
+            category="Detection",
+            subcategory="{study}",
+            labels={"study": "{study}", "figure": "POD vs passes"},
+        ),
+    params:
+        evaluations=study_evaluations,
+        seed=config["seed"],
+    log:
+        "logs/{study}/plot_detection.log",
+    conda:
+        "../envs/bdpd.yaml"
+    script:
+        "../scripts/plot_detection.py"

@@ -134,7 +134,7 @@ properties:
         inversion: {description: "Overrides of defaults.inversion.", type: object}
         wander: {description: "Overrides of defaults.wander.", type: object}
         solver: {description: "Overrides of defaults.solver.", type: object}
-        design: {description: "cartesian, monte_carlo or sobol.", enum: [cartesian, monte_carlo, sobol]}
+        design: {description: "cartesian, monte_carlo, sobol or detection.", enum: [cartesian, monte_carlo, sobol, detection]}
         levels: {description: "cartesian: {path: [values]}.", type: object, minProperties: 1}
         replicates: {description: "cartesian: repetitions of each level combination (noise realisations); default 1.", type: integer, minimum: 1}
         samples: {description: "monte_carlo: number of draws.", type: integer, minimum: 1}
@@ -145,4 +145,20 @@ properties:
         outputs: {description: "Scalar outputs to analyse.", type: array, minItems: 1, items: {type: string}}
         realisations: {description: "Noise realisations: per_sample (independent per row) or common (same for all rows; required for sobol).", enum: [common, per_sample]}
         model: {description: "pair (the bdpd pair of passes, default) or ishigami (test hook).", enum: [pair, ishigami]}
+        chunk_size: {description: "Rows per evaluation job of this study (default: the global chunk_size).", type: integer, minimum: 1}
+        depths: {description: "detection: crack depths of the campaigns; must include 0 (healthy vs healthy = false alarms).", type: array, minItems: 2, items: {type: number}}
+        pairs: {description: "detection: campaigns per depth and number of passes.", type: integer, minimum: 1}
+        passes: {description: "detection: numbers of passes per state to compare (each averaged).", type: array, minItems: 1, items: {type: integer, minimum: 1}}
+        false_alarm_rate: {description: "detection: false-alarm rate the threshold is set for (default 0.05).", type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+        pod_target: {description: "detection: POD defining the minimum detectable depth (default 0.9).", type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+        bootstrap: {description: "detection: bootstrap resamples for the CIs (default 200).", type: integer, minimum: 10}
+        signature_depth: {description: "detection: crack depth of the matched-filter signature (default 0.2).", type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+        uncertainty:
+          description: "detection: random draws per campaign."
+          type: object
+          additionalProperties: false
+          properties:
+            truck_sd: {description: "sigma of the N(1, sd^2) multipliers of the inversion truck (default 0.1; 0 = exact).", type: number, minimum: 0}
+            wander_sigma: {description: "Blab-Litzka sigma [m] of each pass's offset (default 0.25; null = nominal track).", type: [number, "null"], exclusiveMinimum: 0}
+            coverage: {description: "central probability of the offsets (default 0.987).", type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
 required: [seed, studies]

@@ -1,0 +1,21 @@
+"""Draw the detection figures(s) of a study."""
+
+import json
+
+from bdpd import plots
+from bdpd.io import open_log
+from bdpd.study import open_dataset
+
+
+def main(smk) -> None:
+    log = open_log(smk.log[0])
+    data = open_dataset(smk.input[0])
+    study = (
+        json.loads(smk.params.study)["study"] if hasattr(smk.params, "study") else None
+    )
+    written = plots.draw_detection(data, study=study, outputs=dict(smk.output.items()))
+    log(f"wrote {', '.join(written)}")
+
+
+if __name__ == "__main__":
+    main(snakemake)  # noqa: F821 - injected by Snakemake
