@@ -373,9 +373,14 @@ def detection_statistics(
             )
             finite = mdd[np.isfinite(mdd)]
             if finite.size > 0.9 * bootstrap:
-                out["min_detectable_low"][a, b], out["min_detectable_high"][a, b] = (
-                    np.quantile(np.where(np.isfinite(mdd), mdd, np.inf), [0.05, 0.95])
+                # a resample that never reaches the target counts as infinitely deep
+                lo, hi = np.quantile(
+                    np.where(np.isfinite(mdd), mdd, np.inf),
+                    [0.05, 0.95],
+                    method="inverted_cdf",
                 )
+                out["min_detectable_low"][a, b] = lo
+                out["min_detectable_high"][a, b] = hi if np.isfinite(hi) else np.nan
     out.update({"index": names, "passes": ns, "depth": depths, "far_grid": far_grid})
     return out
 

@@ -15,7 +15,7 @@ import yaml
 
 REPO = Path(__file__).resolve().parents[1]
 SMOKE = REPO / "config" / "smoke.yaml"
-STUDIES = ("smoke_cartesian", "smoke_monte_carlo", "smoke_sobol")
+STUDIES = ("smoke_cartesian", "smoke_monte_carlo", "smoke_sobol", "smoke_detection")
 
 
 def snakemake(workdir, *args, timeout=600, check=True):
@@ -65,12 +65,24 @@ def test_smoke_run_builds_every_output(smoke_run):
     for study in STUDIES:
         d = smoke_run / "results" / study
         assert (d / "samples.nc").is_file() and (d / "design.nc").is_file()
-        assert (d / "figures" / "scatter.png").stat().st_size > 0
+        figure = "roc.png" if study == "smoke_detection" else "scatter.png"
+        assert (d / "figures" / figure).stat().st_size > 0
     s = samples(smoke_run, "smoke_cartesian")
     assert s.sizes["sample"] == 8 and s.sizes["x"] == 401
     assert int(s.failed.sum()) == 0
     with xr.open_dataset(smoke_run / "results" / "smoke_sobol" / "sobol.nc") as ds:
         assert {"S1", "S1_conf", "ST", "ST_conf"} <= set(ds.data_vars)
+    with xr.open_dataset(
+        smoke_run / "results" / "smoke_detection" / "detection.nc"
+    ) as ds:
+        assert ds.pod.dims == ("index", "passes", "depth")
+        assert {
+            "roc",
+            "threshold",
+            "false_alarm_rate",
+            "min_detectable_depth",
+            "pod_low",
+        } <= set(ds.data_vars)
     log = (smoke_run / "logs" / "smoke_sobol" / "evaluate_0000.log").read_text()
     assert "8/8 rows done" in log and "rows/s" in log
 
