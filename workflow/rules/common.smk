@@ -1,6 +1,7 @@
 # Shared helpers: config validation, study bookkeeping, and what each rule needs.
 # Everything here runs when the workflow is parsed, before any job.
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -46,6 +47,12 @@ def _code_version():
 
 
 CODE_VERSION = _code_version()
+
+# Every job is single-threaded (threads: 1) and -j sets the parallelism: keep BLAS from
+# starting threads of its own in each job (oversubscribed cores run the dense eigen-
+# solvers several times slower). Jobs inherit this; a value set by the user wins.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 for _name, _study in STUDIES.items():
     print(
