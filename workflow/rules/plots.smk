@@ -17,6 +17,7 @@ rule plot_sobol:
             labels={"study": "{study}", "figure": "convergence"},
         ),
     params:
+        draw="draw_sobol",
         evaluations=study_evaluations,
         seed=config["seed"],
     log:
@@ -24,7 +25,7 @@ rule plot_sobol:
     conda:
         "../envs/bdpd.yaml"
     script:
-        "../scripts/plot_sobol.py"
+        "../scripts/plot.py"
 
 
 rule plot_summary:
@@ -39,6 +40,7 @@ rule plot_summary:
             labels={"study": "{study}", "figure": "outputs per level"},
         ),
     params:
+        draw="draw_summary",
         evaluations=study_evaluations,
         seed=config["seed"],
     log:
@@ -46,7 +48,7 @@ rule plot_summary:
     conda:
         "../envs/bdpd.yaml"
     script:
-        "../scripts/plot_summary.py"
+        "../scripts/plot.py"
 
 
 rule plot_curves:
@@ -61,6 +63,7 @@ rule plot_curves:
             labels={"study": "{study}", "figure": "BDPD curves"},
         ),
     params:
+        draw="draw_curves",
         study=study_json,
         evaluations=study_evaluations,
         seed=config["seed"],
@@ -69,7 +72,7 @@ rule plot_curves:
     conda:
         "../envs/bdpd.yaml"
     script:
-        "../scripts/plot_curves.py"
+        "../scripts/plot.py"
 
 
 rule plot_scatter:
@@ -84,6 +87,7 @@ rule plot_scatter:
             labels={"study": "{study}", "figure": "outputs vs factors"},
         ),
     params:
+        draw="draw_scatter",
         study=study_json,
         evaluations=study_evaluations,
         seed=config["seed"],
@@ -92,7 +96,7 @@ rule plot_scatter:
     conda:
         "../envs/bdpd.yaml"
     script:
-        "../scripts/plot_scatter.py"
+        "../scripts/plot.py"
 
 
 rule plot_detection:
@@ -121,6 +125,7 @@ rule plot_detection:
             labels={"study": "{study}", "figure": "POD vs passes"},
         ),
     params:
+        draw="draw_detection",
         evaluations=study_evaluations,
         seed=config["seed"],
     log:
@@ -128,4 +133,4 @@ rule plot_detection:
     conda:
         "../envs/bdpd.yaml"
     script:
-        "../scripts/plot_detection.py"
+        "../scripts/plot.py"

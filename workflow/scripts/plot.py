@@ -1,4 +1,4 @@
-"""Draw the curves figure(s) of a study."""
+"""Draw the figures of one plot rule: ``params.draw`` names the bdpd.plots function."""
 
 import json
 
@@ -13,7 +13,8 @@ def main(smk) -> None:
     study = (
         json.loads(smk.params.study)["study"] if hasattr(smk.params, "study") else None
     )
-    written = plots.draw_curves(data, study=study, outputs=dict(smk.output.items()))
+    draw = getattr(plots, smk.params.draw)
+    written = draw(data, study=study, outputs=dict(smk.output.items()))
     log(f"wrote {', '.join(written)}")
 
 
