@@ -14,6 +14,8 @@ rule evaluate:
     threads: 1
     log:
         "logs/{study}/evaluate_{chunk}.log",
+    benchmark:
+        "logs/{study}/evaluate_{chunk}.benchmark.tsv"
     conda:
         "../envs/bdpd.yaml"
     script:
