@@ -216,6 +216,42 @@ class ModelCache:
 
     max_size: int = 8
     _store: dict = field(default_factory=dict)
+    _passes: dict = field(default_factory=dict)
+
+    def forward(
+        self, s: Mapping, *, damaged: bool, y: float, carpet, vehicle: QuarterCar
+    ):
+        """The forward pass of the true vehicle at transverse position ``y``, cached.
+
+        Pairs that differ only in what happens after the forward simulation (noise,
+        inversion truck, initial conditions) share it; the pass is computed exactly as
+        without the cache, so results do not depend on what was cached before.
+        """
+        plate = s["bridge"]["model"] == "plate"
+        key = (
+            _crossing_key(s, damaged=damaged, track=y if plate else None),
+            y,
+            carpet,  # the object itself: held by the key, so never confused with another
+            tuple(sorted(vehicle.describe().items())),
+            s["solver"]["method"],
+            s["solver"]["tol"],
+        )
+        if key in self._passes:
+            res = self._passes.pop(key)
+        else:
+            cross = self.crossing(s, damaged=damaged, track=y if plate else None)
+            road = SmoothProfile() if carpet is None else carpet.track(y)
+            res = simulate_pass(
+                cross,
+                vehicle,
+                road,
+                solver=s["solver"]["method"],
+                tol=s["solver"]["tol"],
+            )
+        self._passes[key] = res
+        while len(self._passes) > 4 * self.max_size:
+            self._passes.pop(next(iter(self._passes)))
+        return res
 
     def crossing(self, s: Mapping, *, damaged: bool, track: float | None) -> Crossing:
         key = _crossing_key(s, damaged=damaged, track=track)
@@ -386,7 +422,6 @@ def run_pair(
     model = vehicle.scaled(**{k: s["inversion"][k] for k in PROPERTY_NAMES})
     span = s["bridge"]["span"]
     grid = np.linspace(0.0, span, GRID_POINTS)
-    plate = s["bridge"]["model"] == "plate"
     aps, truths, positions, lost = [], [], [], False
     for which, damaged, noise_seed in (
         ("baseline", False, noise_b),
@@ -398,11 +433,7 @@ def run_pair(
                 f"wander.{which}: the wheel at y = {y:g} m is off the given carpet "
                 f"[{carpet.y[0]:g}, {carpet.y[-1]:g}] m"
             )
-        cross = cache.crossing(s, damaged=damaged, track=y if plate else None)
-        road = SmoothProfile() if carpet is None else carpet.track(y)
-        res = simulate_pass(
-            cross, vehicle, road, solver=s["solver"]["method"], tol=s["solver"]["tol"]
-        )
+        res = cache.forward(s, damaged=damaged, y=y, carpet=carpet, vehicle=vehicle)
         acc = add_channel_noise(
             np.stack([res.body_acceleration, res.axle_acceleration]),
             snr_db=s["measurement"]["snr_db"],
@@ -412,7 +443,7 @@ def run_pair(
             acc[0],
             acc[1],
             vehicle=model,
-            dt=cross.dt,
+            dt=s["measurement"]["dt"],
             initial_conditions=s["inversion"]["initial_conditions"],
             true_state=res.initial_state,
         )
