@@ -22,8 +22,10 @@ vehicle and the bridge):
 
 The bridge enters through its influence matrix ``G`` on the crossing: ``w_b[k] =
 sum_i G[k, i] F[i]``, with ``G[k, i] = sum_j phi_j(x_k) h_j[k - i] phi_j(x_i)`` built
-from the Newmark impulse response ``h_j`` of every mode (all modes by default, so this
-is the full FE model, not a truncation). ``G`` depends only on the bridge, the speed,
+from the Newmark impulse response ``h_j`` of every kept mode: with all modes (the
+default of :func:`bdpd.modal.modal_bridge`) this is the full FE model; with fewer, the
+static response of the modes left out is added on the diagonal (modal acceleration
+method, :meth:`bdpd.modal.ModalBridge.residual_flexibility`). ``G`` depends only on the bridge, the speed,
 the time step and the track, so a :class:`Crossing` is built once and reused for any
 number of passes with other roads or vehicles.
 """
