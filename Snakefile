@@ -13,6 +13,8 @@ include: "workflow/rules/design.smk"
 include: "workflow/rules/evaluate.smk"
 include: "workflow/rules/analyse.smk"
 include: "workflow/rules/plots.smk"
+include: "workflow/rules/figures_common.smk"
+include: "workflow/rules/figures.smk"
 
 
 report: "workflow/report/workflow.rst"
@@ -20,5 +22,12 @@ report: "workflow/report/workflow.rst"
 
 rule all:
     input:
-        all_outputs(),
+        all_targets(),  # every study's outputs and the paper figures (figures.smk)
     default_target: True
+
+
+# The figures of the paper, regenerated: results/paper/figNN.{png,svg,nc}
+# (docs/reproduction.md).
+rule figures:
+    input:
+        paper_figure_targets(),

@@ -78,3 +78,57 @@ studies:
     uncertainty: {truck_sd: 0.1, wander_sigma: 0.25}
     measurement: {snr_db: 60.0}
     chunk_size: 200
+
+  # --------------------------------------------------------------------------------
+  # Paper figures (`snakemake -j2 figures` -> results/paper/figNN.{png,svg,nc}; see
+  # docs/reproduction.md). The figure rules (workflow/rules/figures.smk) find their
+  # studies by name: Fig. 5/6, 7 and 13 come from beam_damage above, Fig. 14 from
+  # truck_error above (band over its trucks; its first truck at beam_damage's depths),
+  # the others from the paper_* studies below. Studies named paper_* are shown by
+  # their figures only: `all` builds their samples but not the per-study summaries
+  # (`snakemake results/paper_plate_full/summary.nc` still can).
+  # Plate damage bands count from the deck edge the 0.35 B track is measured from;
+  # the paper counts from the other edge (README "Plate bridge"), so its first / mid
+  # / last third are third-3 / third-2 / third-1 here, its first tenth tenth-10.
+  paper_plate_full:                 # Fig. 9: plate bridges, crack across the full width
+    design: cartesian
+    bridge: {model: plate}
+    chunk_size: 11                  # one job per span: its healthy crossing built once
+    levels:
+      bridge.span: [10, 20, 30]
+      damage.depth: [0.0, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45, 0.50]
+
+  paper_plate_local:                # Fig. 10 (B/3) and 11 (B/10): crack over part of the width
+    design: cartesian
+    bridge: {model: plate}
+    chunk_size: 33
+    levels:
+      damage.width: [third-3, third-2, third-1, tenth-10, tenth-5, tenth-1]  # paper: first, mid, last
+      damage.depth: [0.0, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45, 0.50]
+
+  paper_noise_beam:                 # Fig. 12a: 60 dB noise, 10 m beam; band over replicates
+    design: cartesian
+    replicates: 50
+    measurement: {snr_db: 60.0}
+    levels:
+      damage.depth: [0.0, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45, 0.50]
+
+  paper_noise_plate:                # Fig. 12b-c: 60 dB noise, 10 m plate, narrow cracks
+    design: cartesian
+    bridge: {model: plate}
+    measurement: {snr_db: 60.0}
+    replicates: 50
+    chunk_size: 550                 # one job per band: each crossing built once
+    levels:
+      damage.width: [thirtieth-30, tenth-10]  # B/30 in the paper's first third; its first tenth
+      damage.depth: [0.0, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45, 0.50]
+
+  paper_wander:                     # Fig. 15-17: 10 m plate, each pass at its own position
+    design: monte_carlo
+    bridge: {model: plate}
+    damage: {depth: 0.2}
+    samples: 100                    # a plate crossing per pass and position
+    chunk_size: 50
+    factors:
+      wander.baseline: {dist: blab_litzka, sigma: 0.25}   # sigma unverified
+      wander.monitoring: {dist: blab_litzka, sigma: 0.25}

@@ -35,3 +35,60 @@ studies:
     bootstrap: 20
     chunk_size: 40
     measurement: {snr_db: 60.0}
+  # Small versions of the paper-figure studies (config/config.yaml, "Paper figures"),
+  # so that `snakemake figures` runs every figure rule: few depths and replicates, a
+  # coarse plate (10 x 4 elements), the short approach of the defaults above.
+  beam_damage:
+    design: cartesian
+    chunk_size: 64
+    levels:
+      bridge.span: [10, 20, 30]
+      damage.depth: [0.0, 0.25, 0.5]
+  truck_error:
+    design: monte_carlo
+    samples: 6
+    factors:
+      inversion.body_mass: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.axle_mass: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.suspension_stiffness: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.suspension_damping: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.tyre_stiffness: {dist: normal, mean: 1.0, sd: 0.1}
+  paper_plate_full:
+    design: cartesian
+    bridge: {model: plate, elements: 10, elements_y: 4}
+    chunk_size: 64
+    levels:
+      bridge.span: [10, 20, 30]
+      damage.depth: [0.0, 0.5]
+  paper_plate_local:
+    design: cartesian
+    bridge: {model: plate, elements: 10, elements_y: 4}
+    chunk_size: 64
+    levels:
+      damage.width: [third-3, third-2, third-1, tenth-10, tenth-5, tenth-1]
+      damage.depth: [0.0, 0.5]
+  paper_noise_beam:
+    design: cartesian
+    replicates: 3
+    measurement: {snr_db: 60.0}
+    chunk_size: 64
+    levels:
+      damage.depth: [0.0, 0.25, 0.5]
+  paper_noise_plate:
+    design: cartesian
+    bridge: {model: plate, elements: 10, elements_y: 4}
+    measurement: {snr_db: 60.0}
+    replicates: 3
+    chunk_size: 64
+    levels:
+      damage.width: [thirtieth-30, tenth-10]
+      damage.depth: [0.0, 0.5]
+  paper_wander:
+    design: monte_carlo
+    bridge: {model: plate, elements: 10, elements_y: 4}
+    damage: {depth: 0.2}
+    samples: 6
+    chunk_size: 64
+    factors:
+      wander.baseline: {dist: blab_litzka}
+      wander.monitoring: {dist: blab_litzka}
