@@ -7,6 +7,10 @@ rule sobol:
         study=study_json,
         seed=config["seed"],
         code=CODE_VERSION,
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
+    threads: 1
     log:
         "logs/{study}/sobol.log",
     conda:
@@ -23,6 +27,10 @@ rule summary:
     params:
         study=study_json,
         code=CODE_VERSION,
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
+    threads: 1
     log:
         "logs/{study}/summary.log",
     conda:
@@ -40,6 +48,10 @@ rule detection:
         study=study_json,
         seed=config["seed"],
         code=CODE_VERSION,
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
+    threads: 1
     log:
         "logs/{study}/detection.log",
     conda:

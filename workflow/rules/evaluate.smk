@@ -30,6 +30,10 @@ rule gather:
         samples="results/{study}/samples.nc",
     params:
         code=CODE_VERSION,
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
+    threads: 1
     log:
         "logs/{study}/gather.log",
     conda:

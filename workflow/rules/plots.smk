@@ -20,6 +20,10 @@ rule plot_sobol:
         draw="draw_sobol",
         evaluations=study_evaluations,
         seed=config["seed"],
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
+    threads: 1
     log:
         "logs/{study}/plot_sobol.log",
     conda:
@@ -43,6 +47,10 @@ rule plot_summary:
         draw="draw_summary",
         evaluations=study_evaluations,
         seed=config["seed"],
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
+    threads: 1
     log:
         "logs/{study}/plot_summary.log",
     conda:
@@ -67,6 +75,10 @@ rule plot_curves:
         study=study_json,
         evaluations=study_evaluations,
         seed=config["seed"],
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
+    threads: 1
     log:
         "logs/{study}/plot_curves.log",
     conda:
@@ -91,6 +103,10 @@ rule plot_scatter:
         study=study_json,
         evaluations=study_evaluations,
         seed=config["seed"],
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
+    threads: 1
     log:
         "logs/{study}/plot_scatter.log",
     conda:
@@ -128,6 +144,10 @@ rule plot_detection:
         draw="draw_detection",
         evaluations=study_evaluations,
         seed=config["seed"],
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
+    threads: 1
     log:
         "logs/{study}/plot_detection.log",
     conda:
