@@ -52,6 +52,15 @@ DPI = 300
 
 PANEL_LETTERS = "abcdefghij"
 
+SYMBOLS = {
+    "body_mass": "m_b",
+    "axle_mass": "m_s",
+    "suspension_stiffness": "k_b",
+    "suspension_damping": "c_b",
+    "tyre_stiffness": "k_s",
+}
+"""The paper's symbols of the quarter-car properties (Fig. 1)."""
+
 
 @dataclass(frozen=True)
 class FigureSpec:
@@ -898,12 +907,26 @@ def fig16_data(inputs, studies, defaults, seed) -> xr.Dataset:
     lo, hi = truncation_interval(
         mu=track + p["mu"], sigma=p["sigma"], coverage=p["coverage"]
     )
+    tracks = np.array([lo, track, hi])
+    profiles = np.array(
+        [carpet.track(float(y)).elevation(carpet.x[on]) for y in tracks]
+    )
     ds = xr.Dataset(
         {
             "elevation": (
                 ("y", "x"),
                 carpet.z[:, on],
                 _attrs("m", "road elevation (ISO 8608 carpet)"),
+            ),
+            "profile": (
+                ("track", "x"),
+                profiles,
+                _attrs("m", "road profile under a wheel at y = track_y"),
+            ),
+            "track_y": (
+                "track",
+                tracks,
+                _attrs("m", "transverse positions: region start, nominal, region end"),
             ),
             "interval": (
                 "edge",
@@ -1144,7 +1167,7 @@ def _curve_panels(ds: xr.Dataset, *, titles: Sequence[str], band: bool = False):
             if band:
                 lo = sel.bdpd_quantile.sel(quantile=0.05).values * 1e3
                 hi = sel.bdpd_quantile.sel(quantile=0.95).values * 1e3
-                ax.fill_between(x, lo, hi, color=c, alpha=0.22, lw=0)
+                ax.fill_between(x, lo, hi, color=c, alpha=0.15, lw=0)
                 ax.plot(x, sel.bdpd_true.values * 1e3, color=c, lw=0.7, ls="--")
             ax.plot(x, sel.bdpd.values * 1e3, color=c, lw=1.2)
         span = float(ds.span.values[i])
@@ -1276,7 +1299,7 @@ def fig12_draw(ds: xr.Dataset):
         colours,
         extra=[
             (Line2D([], [], color="0.3", lw=1.2), "one realisation"),
-            (Patch(color="0.3", alpha=0.22), "5–95 % of replicates"),
+            (Patch(color="0.3", alpha=0.15), "5–95 % of replicates"),
             (Line2D([], [], color="0.3", lw=0.7, ls="--"), "noise-free"),
         ],
     )
@@ -1345,7 +1368,7 @@ def fig14_draw(ds: xr.Dataset):
         a.set_xlabel("x along the bridge [m]")
         a.set_ylabel("BDPD [mm]")
     mult = ", ".join(
-        f"{p.split('_')[0][0]}{p.split('_')[-1][0]} {m:.2f}"
+        f"{SYMBOLS.get(str(p), p)} ×{m:.2f}"
         for p, m in zip(ds.property.values, ds.multiplier.values, strict=True)
     )
     ax.set_title(f"(a) one corrupted truck ({mult})", loc="left", fontsize=7.5)
@@ -1407,7 +1430,7 @@ def fig15_draw(ds: xr.Dataset):
 
 
 def fig16_draw(ds: xr.Dataset):
-    fig, (ax,) = _panels(1, width=6.0, height=3.2)
+    fig, (ax, bx) = _panels(2, width=4.6, height=3.2)
     z = ds.elevation.values * 1e3
     mesh = ax.pcolormesh(
         ds.x.values,
@@ -1417,21 +1440,39 @@ def fig16_draw(ds: xr.Dataset):
         shading="nearest",
         rasterized=True,
     )
+    ax.grid(False)
     cb = fig.colorbar(mesh, ax=ax, pad=0.02)
     cb.set_label("road elevation [mm]")
     lo, hi = ds.interval.values
-    ax.axhline(ds.attrs["nominal_track_m"], color="k", lw=0.9, label="nominal track")
+    ax.axhline(ds.attrs["nominal_track_m"], color="k", lw=0.9)
     for v in (lo, hi):
         ax.axhline(v, color="k", lw=0.7, ls="--")
-    ax.axhline(ds.attrs["deck_width_m"], color="0.3", lw=0.7, ls=":")
     ax.set_xlabel("x along the bridge [m]")
     ax.set_ylabel("y across the lane [m]")
     ax.set_title(
-        f"class {ds.attrs['road_class']}, {ds.attrs['coherence']} carpet; "
-        "track and 98.7 % region (dashed), deck edge (dotted)",
+        f"(a) class {ds.attrs['road_class']}, {ds.attrs['coherence']}; "
+        "track, 98.7 % region (dashed)",
         loc="left",
         fontsize=7.5,
     )
+    x = ds.x.values
+    styles = [("C0", "--"), ("k", "-"), ("C3", "--")]
+    names = ["region start", "nominal track", "region end"]
+    for i, (c, ls) in enumerate(styles):
+        y = float(ds.track_y.values[i])
+        bx.plot(
+            x,
+            ds.profile.values[i] * 1e3,
+            color=c,
+            ls=ls,
+            lw=1.0,
+            label=f"{names[i]}, y = {y:.2f} m",
+        )
+    bx.set_xlim(x[0], x[-1])
+    bx.set_xlabel("x along the bridge [m]")
+    bx.set_ylabel("road profile under the wheel [mm]")
+    bx.set_title("(b) profiles the wheel meets across the region", loc="left")
+    bx.legend(loc="best", fontsize=7)
     _title(fig, ds)
     return fig
 
@@ -1554,15 +1595,27 @@ def redraw(
     svg: str | os.PathLike | None = None,
     *,
     dpi: int = DPI,
+    colours: int | None = None,
 ) -> list[str]:
-    """Draw a figure again from its netCDF file alone (no simulation)."""
+    """Draw a figure again from its netCDF file alone (no simulation).
+
+    ``colours`` quantises the PNG to that many palette colours (small copies for the
+    documentation, docs/figures/).
+    """
     from bdpd.study import open_dataset
 
-    return _save_figure(draw(open_dataset(nc)), png, svg, dpi=dpi)
+    written = _save_figure(draw(open_dataset(nc)), png, svg, dpi=dpi)
+    if colours is not None:
+        from PIL import Image
+
+        with Image.open(png) as img:
+            small = img.convert("RGB").quantize(colors=int(colours))
+        small.save(png, optimize=True)
+    return written
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m bdpd.paper_figures FIG.nc -o FIG.png [--svg FIG.svg] [--dpi N]``."""
+    """``python -m bdpd.paper_figures FIG.nc -o FIG.png [--svg S] [--dpi N] [--colours K]``."""
     import argparse
 
     parser = argparse.ArgumentParser(
@@ -1573,8 +1626,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("-o", "--output", required=True, help="PNG (or PDF) to write")
     parser.add_argument("--svg", help="also write this SVG")
     parser.add_argument("--dpi", type=int, default=DPI)
+    parser.add_argument(
+        "--colours", type=int, help="quantise the PNG to this many palette colours"
+    )
     args = parser.parse_args(argv)
-    for path in redraw(args.nc, args.output, args.svg, dpi=args.dpi):
+    for path in redraw(
+        args.nc, args.output, args.svg, dpi=args.dpi, colours=args.colours
+    ):
         print(path)
     return 0
 

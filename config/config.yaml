@@ -92,7 +92,7 @@ studies:
   # / last third are third-3 / third-2 / third-1 here, its first tenth tenth-10.
   paper_plate_full:                 # Fig. 9: plate bridges, crack across the full width
     design: cartesian
-    bridge: {model: plate}
+    bridge: {model: plate, elements: 20}   # the paper's 10 x 20 mesh (20 along the span)
     chunk_size: 11                  # one job per span: its healthy crossing built once
     levels:
       bridge.span: [10, 20, 30]
@@ -100,7 +100,7 @@ studies:
 
   paper_plate_local:                # Fig. 10 (B/3) and 11 (B/10): crack over part of the width
     design: cartesian
-    bridge: {model: plate}
+    bridge: {model: plate, elements: 20}   # the paper's 10 x 20 mesh (20 along the span)
     chunk_size: 33
     levels:
       damage.width: [third-3, third-2, third-1, tenth-10, tenth-5, tenth-1]  # paper: first, mid, last
@@ -115,7 +115,7 @@ studies:
 
   paper_noise_plate:                # Fig. 12b-c: 60 dB noise, 10 m plate, narrow cracks
     design: cartesian
-    bridge: {model: plate}
+    bridge: {model: plate, elements: 20}   # the paper's 10 x 20 mesh (20 along the span)
     measurement: {snr_db: 60.0}
     replicates: 50
     chunk_size: 550                 # one job per band: each crossing built once
@@ -125,7 +125,7 @@ studies:
 
   paper_wander:                     # Fig. 15-17: 10 m plate, each pass at its own position
     design: monte_carlo
-    bridge: {model: plate}
+    bridge: {model: plate, elements: 20}   # the paper's 10 x 20 mesh (20 along the span)
     damage: {depth: 0.2}
     samples: 100                    # a plate crossing per pass and position
     chunk_size: 50
