@@ -114,19 +114,19 @@ FIGURES: dict[str, FigureSpec] = {
             "fig09",
             "9",
             "BDPD of the plate bridges, full-width crack",
-            [("plate", "paper_plate_full", "samples")],
+            [("plate", "paper_plate", "samples")],
         ),
         _spec(
             "fig10",
             "10",
             "BDPD of the 10 m plate, crack over one third of the width",
-            [("plate", "paper_plate_local", "samples")],
+            [("plate", "paper_plate", "samples")],
         ),
         _spec(
             "fig11",
             "11",
             "BDPD of the 10 m plate, crack over one tenth of the width",
-            [("plate", "paper_plate_local", "samples")],
+            [("plate", "paper_plate", "samples")],
         ),
         _spec(
             "fig12",
@@ -167,11 +167,24 @@ FIGURES: dict[str, FigureSpec] = {
             "17",
             "BDPD with a different transverse position for each pass",
             [("wander", "paper_wander", "samples")],
-            extra=["paper_plate_full"],
+            extra=["paper_plate"],
         ),
     )
 }
 """Every regenerated figure, by id (file stem)."""
+
+
+def study_name(role: str, available) -> str | None:
+    """The config's study for the role ``role`` of :attr:`FigureSpec.uses`.
+
+    The study named ``role`` itself, else ``paper_<role>`` (so a config can keep the
+    figure's sources apart from its other studies, as config/smoke.yaml does for
+    ``beam_damage`` and ``truck_error``), else None.
+    """
+    for name in (role, f"paper_{role}"):
+        if name in available:
+            return name
+    return None
 
 
 # --------------------------------------------------------------------------- helpers
@@ -321,7 +334,7 @@ def _base_attrs(spec: FigureSpec, studies: Mapping, seed: int) -> dict:
         "figure": spec.id,
         "paper_figure": spec.paper,
         "title": spec.title,
-        "studies": ", ".join(spec.uses),
+        "studies": ", ".join(spec.uses),  # roles; see study_name for the config's names
         "study_config": json.dumps(
             {s: studies[s] for s in spec.uses if s in studies}, sort_keys=True
         ),
@@ -471,11 +484,15 @@ def apparent_profiles(
     )
 
 
-def fig05_data(inputs, studies, defaults, seed) -> xr.Dataset:
+def fig05_data(inputs, studies, defaults, seed, names) -> xr.Dataset:
     """Fig. 5/6: APs of the 10 m beam for every crack depth of ``beam_damage``."""
     spec = FIGURES["fig05"]
     ds = apparent_profiles(
-        "beam_damage", studies["beam_damage"], defaults, inputs["beam"], seed=seed
+        names["beam_damage"],
+        studies["beam_damage"],
+        defaults,
+        inputs["beam"],
+        seed=seed,
     )
     spread = float(np.max(ds.ap.max("depth") - ds.ap.min("depth")))
     ds.attrs.update(_base_attrs(spec, studies, seed))
@@ -489,7 +506,7 @@ def fig05_data(inputs, studies, defaults, seed) -> xr.Dataset:
     return ds
 
 
-def fig07_data(inputs, studies, defaults, seed) -> xr.Dataset:
+def fig07_data(inputs, studies, defaults, seed, names) -> xr.Dataset:
     """Fig. 7 a-c: BDPD per span of ``beam_damage``."""
     study = studies["beam_damage"]
     spans = _levels(study, "bridge.span") or [_base(study, defaults)["bridge"]["span"]]
@@ -517,15 +534,18 @@ def _peaks(ds: xr.Dataset) -> xr.Dataset:
     return ds
 
 
-def fig09_data(inputs, studies, defaults, seed) -> xr.Dataset:
-    """Fig. 9 a-c: BDPD per span of the full-width plate study."""
-    study = studies["paper_plate_full"]
+def fig09_data(inputs, studies, defaults, seed, names) -> xr.Dataset:
+    """Fig. 9 a-c: BDPD per span of ``paper_plate``, its full-width crack."""
+    study = studies["paper_plate"]
     spans = _levels(study, "bridge.span") or [_base(study, defaults)["bridge"]["span"]]
+    widths = [str(w) for w in _levels(study, "damage.width")]
+    if widths and "full" not in widths:
+        raise ValueError("fig09: study paper_plate has no damage.width level full")
     ds = _curves(
         inputs["plate"],
         study,
         defaults,
-        [{"bridge.span": s} for s in spans],
+        [{"bridge.span": s, "damage.width": "full"} for s in spans],
         [f"{float(s):g} m" for s in spans],
     )
     ds.attrs.update(_base_attrs(FIGURES["fig09"], studies, seed))
@@ -533,19 +553,17 @@ def fig09_data(inputs, studies, defaults, seed) -> xr.Dataset:
 
 
 def _band_figure(fig: str, kind: str, inputs, studies, defaults, seed) -> xr.Dataset:
-    study = studies["paper_plate_local"]
+    study = studies["paper_plate"]
     widths = [w for w in _levels(study, "damage.width") if str(w).startswith(kind)]
     if not widths:
-        raise ValueError(
-            f"{fig}: study paper_plate_local has no damage.width level {kind}-K"
-        )
+        raise ValueError(f"{fig}: study paper_plate has no damage.width level {kind}-K")
     base = _base(study, defaults)
-    span = float(base["bridge"]["span"])
+    span = _pick_span(study, base)
     ds = _curves(
         inputs["plate"],
         study,
         defaults,
-        [{"damage.width": w} for w in widths],
+        [{"damage.width": w, "bridge.span": span} for w in widths],
         [str(w) for w in widths],
     )
     bands = np.array([_band_interval(w, span) for w in widths])
@@ -571,17 +589,17 @@ def _band_figure(fig: str, kind: str, inputs, studies, defaults, seed) -> xr.Dat
     return _peaks(ds)
 
 
-def fig10_data(inputs, studies, defaults, seed) -> xr.Dataset:
-    """Fig. 10 a-c: the ``third-K`` bands of ``paper_plate_local``, in config order."""
+def fig10_data(inputs, studies, defaults, seed, names) -> xr.Dataset:
+    """Fig. 10 a-c: the ``third-K`` bands of ``paper_plate`` (10 m), in config order."""
     return _band_figure("fig10", "third", inputs, studies, defaults, seed)
 
 
-def fig11_data(inputs, studies, defaults, seed) -> xr.Dataset:
-    """Fig. 11 a-c: the ``tenth-K`` bands of ``paper_plate_local``, in config order."""
+def fig11_data(inputs, studies, defaults, seed, names) -> xr.Dataset:
+    """Fig. 11 a-c: the ``tenth-K`` bands of ``paper_plate`` (10 m), in config order."""
     return _band_figure("fig11", "tenth", inputs, studies, defaults, seed)
 
 
-def fig12_data(inputs, studies, defaults, seed) -> xr.Dataset:
+def fig12_data(inputs, studies, defaults, seed, names) -> xr.Dataset:
     """Fig. 12 a-c: noisy signals; (a) the beam study, (b, c) the plate study's bands.
 
     Per depth: the first replicate (the realisation shown, as in the paper) and the
@@ -628,14 +646,15 @@ def fig12_data(inputs, studies, defaults, seed) -> xr.Dataset:
     return ds
 
 
-def fig13_data(inputs, studies, defaults, seed) -> xr.Dataset:
+def fig13_data(inputs, studies, defaults, seed, names) -> xr.Dataset:
     """Fig. 13: APs with zero initial conditions; their BDPD against Fig. 7a's."""
     study = studies["beam_damage"]
     samples = inputs["beam"]
+    name = names["beam_damage"]
     zero = apparent_profiles(
-        "beam_damage", study, defaults, samples, seed=seed, initial_conditions="zero"
+        name, study, defaults, samples, seed=seed, initial_conditions="zero"
     )
-    true = apparent_profiles("beam_damage", study, defaults, samples, seed=seed)
+    true = apparent_profiles(name, study, defaults, samples, seed=seed)
     span = float(zero.attrs["span"])
     bdpd_zero = zero.ap - zero.ap.sel(depth=0.0) if 0.0 in zero.depth else None
     if bdpd_zero is None:
@@ -706,15 +725,15 @@ def _realisations(
     return out
 
 
-def fig14_data(inputs, studies, defaults, seed) -> xr.Dataset:
+def fig14_data(inputs, studies, defaults, seed, names) -> xr.Dataset:
     """Fig. 14: (a) the first truck of ``truck_error`` at every depth of
     ``beam_damage`` (the paper's single corrupted truck), with the exact model; (b) the
     5-95 % band over all the study's trucks at its own crack depth.
     """
     from bdpd.study import factor_names
 
-    name = "truck_error"
-    study, samples = studies[name], inputs["truck"]
+    name = names["truck_error"]
+    study, samples = studies["truck_error"], inputs["truck"]
     base = _base(study, defaults)
     depths = [d for d in _depth_levels(studies["beam_damage"], base) if d > 0]
     factors = factor_names(study)
@@ -822,7 +841,7 @@ def _blab_litzka(study: Mapping) -> dict:
     )
 
 
-def fig15_data(inputs, studies, defaults, seed) -> xr.Dataset:
+def fig15_data(inputs, studies, defaults, seed, names) -> xr.Dataset:
     """Fig. 15: truncated-Laplace PDF of the wheel's transverse position, the shaded
     98.7 % region, and the positions the study drew."""
     from bdpd.scenario import deck_width
@@ -889,13 +908,13 @@ def fig15_data(inputs, studies, defaults, seed) -> xr.Dataset:
     return ds
 
 
-def fig16_data(inputs, studies, defaults, seed) -> xr.Dataset:
+def fig16_data(inputs, studies, defaults, seed, names) -> xr.Dataset:
     """Fig. 16: the study's road carpet over the bridge, with the wheel's region."""
     from bdpd.scenario import deck_width
     from bdpd.transverse import truncation_interval
 
-    name = "paper_wander"
-    study, design = studies[name], inputs["wander"]
+    name = names["paper_wander"]
+    study, design = studies["paper_wander"], inputs["wander"]
     base = _base(study, defaults)
     carpet = study_carpet(name, study, defaults, design, seed)
     if carpet is None:
@@ -953,16 +972,16 @@ def fig16_data(inputs, studies, defaults, seed) -> xr.Dataset:
     return ds
 
 
-def fig17_data(inputs, studies, defaults, seed) -> xr.Dataset:
+def fig17_data(inputs, studies, defaults, seed, names) -> xr.Dataset:
     """Fig. 17: (a) every AP at its own transverse position, as in the paper — the
     baseline at the first sample's baseline position, the pass of the k-th depth (of
-    ``paper_plate_full``) at the k-th sample's monitoring position; (b) the 5-95 % band
+    ``paper_plate``) at the k-th sample's monitoring position; (b) the 5-95 % band
     of BDPD over all the study's pairs at its crack depth, and the BDPD without wander.
     """
-    name = "paper_wander"
-    study, samples = studies[name], inputs["wander"]
+    name = names["paper_wander"]
+    study, samples = studies["paper_wander"], inputs["wander"]
     base = _base(study, defaults)
-    depths = [d for d in _depth_levels(studies["paper_plate_full"], base) if d > 0]
+    depths = [d for d in _depth_levels(studies["paper_plate"], base) if d > 0]
     n = samples.sizes["sample"]
     offsets_b = (
         samples["wander.baseline"].values if "wander.baseline" in samples else None
@@ -1103,13 +1122,13 @@ def _style():
 
 def depth_colours(depths: Sequence[float]) -> list:
     """Sequential palette over crack depths (light = shallow, dark = deep)."""
-    import seaborn as sns
+    import matplotlib
 
-    cmap = sns.color_palette("flare", as_cmap=True)
+    cmap = matplotlib.colormaps["magma_r"]
     d = np.asarray(depths, dtype=float)
     lo, hi = (float(d.min()), float(d.max())) if d.size else (0.0, 1.0)
     t = (d - lo) / (hi - lo) if hi > lo else np.full(d.shape, 0.6)
-    return [cmap(0.05 + 0.95 * v) for v in t]
+    return [cmap(0.2 + 0.65 * v) for v in t]
 
 
 def _pct(d: float) -> str:
@@ -1543,16 +1562,22 @@ def figure_data(
     *,
     seed: int,
 ) -> xr.Dataset:
-    """The plotted arrays of ``figure`` (see :data:`FIGURES` for its inputs)."""
+    """The plotted arrays of ``figure`` (see :data:`FIGURES` for its inputs).
+
+    ``studies`` maps study names to validated definitions; each role of the figure
+    (:attr:`FigureSpec.uses`) is found by :func:`study_name`.
+    """
     if figure not in FIGURES:
         raise ValueError(f"unknown figure {figure!r}; known: {', '.join(FIGURES)}")
-    missing = [s for s in FIGURES[figure].uses if s not in studies]
+    names = {role: study_name(role, studies) for role in FIGURES[figure].uses}
+    missing = [role for role, name in names.items() if name is None]
     if missing:
         raise ValueError(
             f"{figure} is drawn from the stud(y/ies) {', '.join(missing)}, "
             "which the config does not define"
         )
-    return DATA[figure](inputs, studies, defaults, seed)
+    by_role = {role: studies[name] for role, name in names.items()}
+    return DATA[figure](inputs, by_role, defaults, seed, names)
 
 
 def draw(ds: xr.Dataset):

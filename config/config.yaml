@@ -82,28 +82,22 @@ studies:
   # --------------------------------------------------------------------------------
   # Paper figures (`snakemake -j2 figures` -> results/paper/figNN.{png,svg,nc}; see
   # docs/reproduction.md). The figure rules (workflow/rules/figures.smk) find their
-  # studies by name: Fig. 5/6, 7 and 13 come from beam_damage above, Fig. 14 from
-  # truck_error above (band over its trucks; its first truck at beam_damage's depths),
-  # the others from the paper_* studies below. Studies named paper_* are shown by
-  # their figures only: `all` builds their samples but not the per-study summaries
-  # (`snakemake results/paper_plate_full/summary.nc` still can).
+  # studies by name (study X, else paper_X): Fig. 5/6, 7 and 13 come from beam_damage
+  # above, Fig. 14 from truck_error above (band over its trucks; its first truck at
+  # beam_damage's depths), the others from the paper_* studies below. Studies named
+  # paper_* are shown by their figures only: `all` builds their samples but not the
+  # per-study summaries (`snakemake results/paper_plate/summary.nc` still can).
   # Plate damage bands count from the deck edge the 0.35 B track is measured from;
   # the paper counts from the other edge (README "Plate bridge"), so its first / mid
-  # / last third are third-3 / third-2 / third-1 here, its first tenth tenth-10.
-  paper_plate_full:                 # Fig. 9: plate bridges, crack across the full width
+  # / last third are third-3 / third-2 / third-1 here, its first / mid / last tenth
+  # tenth-10 / tenth-5 / tenth-1.
+  paper_plate:                      # Fig. 9 (full width), 10 (B/3) and 11 (B/10) on the plates
     design: cartesian
     bridge: {model: plate, elements: 20}   # the paper's 10 x 20 mesh (20 along the span)
-    chunk_size: 11                  # one job per span: its healthy crossing built once
+    chunk_size: 77                  # one job per span: its healthy crossing built once
     levels:
-      bridge.span: [10, 20, 30]
-      damage.depth: [0.0, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45, 0.50]
-
-  paper_plate_local:                # Fig. 10 (B/3) and 11 (B/10): crack over part of the width
-    design: cartesian
-    bridge: {model: plate, elements: 20}   # the paper's 10 x 20 mesh (20 along the span)
-    chunk_size: 33
-    levels:
-      damage.width: [third-3, third-2, third-1, tenth-10, tenth-5, tenth-1]  # paper: first, mid, last
+      bridge.span: [10, 20, 30]     # Figs. 10-11 show 10 m; the paper's 20, 30 m "similar"
+      damage.width: [full, third-3, third-2, third-1, tenth-10, tenth-5, tenth-1]
       damage.depth: [0.0, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45, 0.50]
 
   paper_noise_beam:                 # Fig. 12a: 60 dB noise, 10 m beam; band over replicates

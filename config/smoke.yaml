@@ -37,14 +37,16 @@ studies:
     measurement: {snr_db: 60.0}
   # Small versions of the paper-figure studies (config/config.yaml, "Paper figures"),
   # so that `snakemake figures` runs every figure rule: few depths and replicates, a
-  # coarse plate (10 x 4 elements), the short approach of the defaults above.
-  beam_damage:
+  # coarse plate (10 x 4 elements), the short approach of the defaults above. The
+  # figures take beam_damage and truck_error as paper_beam_damage / paper_truck_error
+  # here: paper_* studies skip the per-study summaries, which keeps the run short.
+  paper_beam_damage:
     design: cartesian
     chunk_size: 64
     levels:
       bridge.span: [10, 20, 30]
       damage.depth: [0.0, 0.25, 0.5]
-  truck_error:
+  paper_truck_error:
     design: monte_carlo
     samples: 6
     factors:
@@ -53,19 +55,13 @@ studies:
       inversion.suspension_stiffness: {dist: normal, mean: 1.0, sd: 0.1}
       inversion.suspension_damping: {dist: normal, mean: 1.0, sd: 0.1}
       inversion.tyre_stiffness: {dist: normal, mean: 1.0, sd: 0.1}
-  paper_plate_full:
+  paper_plate:
     design: cartesian
     bridge: {model: plate, elements: 10, elements_y: 4}
     chunk_size: 64
     levels:
       bridge.span: [10, 20, 30]
-      damage.depth: [0.0, 0.5]
-  paper_plate_local:
-    design: cartesian
-    bridge: {model: plate, elements: 10, elements_y: 4}
-    chunk_size: 64
-    levels:
-      damage.width: [third-3, third-2, third-1, tenth-10, tenth-5, tenth-1]
+      damage.width: [full, third-3, third-2, third-1, tenth-10, tenth-5, tenth-1]
       damage.depth: [0.0, 0.5]
   paper_noise_beam:
     design: cartesian

@@ -178,7 +178,7 @@ def test_drawing_puts_data_on_labelled_axes(run, fig):
 
 
 def test_curves_are_the_studies_curves(run):
-    beam = samples(run, "beam_damage")
+    beam = samples(run, "paper_beam_damage")
     ds = data(run, "fig07")
     for i, span in enumerate([10.0, 20.0, 30.0]):
         for d in ds.depth.values:
@@ -190,7 +190,7 @@ def test_curves_are_the_studies_curves(run):
                 ds.bdpd.isel(panel=i).sel(depth=d), beam.bdpd[row]
             )
         np.testing.assert_allclose(ds.position.isel(panel=i)[-1], span)
-    local = samples(run, "paper_plate_local")
+    local = samples(run, "paper_plate")
     f10 = data(run, "fig10")
     assert list(f10.panel.values) == ["third-3", "third-2", "third-1"]
     assert list(f10.paper_name.values) == ["first third", "mid third", "last third"]
@@ -198,6 +198,7 @@ def test_curves_are_the_studies_curves(run):
     row = np.flatnonzero(
         (local["damage.width"].values == "third-1")
         & np.isclose(local["damage.depth"], 0.5)
+        & np.isclose(local["bridge.span"], 10.0)
     )[0]
     np.testing.assert_array_equal(
         f10.bdpd.sel(panel="third-1", depth=0.5), local.bdpd[row]
@@ -222,7 +223,7 @@ def test_noise_figure_shows_a_realisation_and_the_band(run):
 def test_apparent_profiles_give_the_studys_bdpd(run):
     """AP^x - AP^0 of Fig. 5/6, from the core, equals the BDPD the study evaluated."""
     ap = data(run, "fig05")
-    beam = samples(run, "beam_damage")
+    beam = samples(run, "paper_beam_damage")
     for d in ap.depth.values:
         row = np.flatnonzero(
             np.isclose(beam["bridge.span"], 10.0) & np.isclose(beam["damage.depth"], d)
@@ -243,9 +244,10 @@ def test_zero_initial_conditions_change_the_aps_not_the_bdpd(run):
 def test_truck_realisation_reproduces_the_study(run):
     """The first truck at the study's own depth is the study's first sample."""
     cfg = smoke_config()
-    studies = {n: validated(n) for n in ("truck_error", "beam_damage")}
-    studies["beam_damage"]["levels"]["damage.depth"] = [0.0, 0.2]  # truck_error's depth
-    truck = samples(run, "truck_error")
+    studies = {n: validated(n) for n in ("paper_truck_error", "paper_beam_damage")}
+    # the truck study's own depth among the realisation's depths
+    studies["paper_beam_damage"]["levels"]["damage.depth"] = [0.0, 0.2]
+    truck = samples(run, "paper_truck_error")
     ds = pf.figure_data(
         "fig14", {"truck": truck}, studies, cfg["defaults"], seed=cfg["seed"]
     )
@@ -340,6 +342,24 @@ def test_all_includes_the_figures_and_skips_them_without_their_studies(tmp_path)
     cmd[-3] = "figures"
     out = subprocess.run(cmd, capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert out.returncode == 0 and "paper_fig" not in out.stdout
+
+
+def test_full_width_figure_and_aliases(run):
+    f09 = data(run, "fig09")
+    plate = samples(run, "paper_plate")
+    row = np.flatnonzero(
+        (plate["damage.width"].values == "full")
+        & np.isclose(plate["damage.depth"], 0.5)
+        & np.isclose(plate["bridge.span"], 20.0)
+    )[0]
+    np.testing.assert_array_equal(
+        f09.bdpd.sel(panel="20 m", depth=0.5), plate.bdpd[row]
+    )
+    assert pf.study_name("beam_damage", {"beam_damage": 1, "paper_beam_damage": 2}) == (
+        "beam_damage"
+    )
+    assert pf.study_name("truck_error", {"paper_truck_error": 1}) == "paper_truck_error"
+    assert pf.study_name("paper_wander", {"wander": 1}) is None
 
 
 def test_paper_band_names():

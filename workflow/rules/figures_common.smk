@@ -1,13 +1,19 @@
 # Helpers of the paper-figure rules (figures.smk): which figures the config can draw,
 # their inputs, outputs and parameters, and the targets of `all` and `figures`.
 from bdpd.paper_figures import FIGURES as PAPER_FIGURES
+from bdpd.paper_figures import study_name
 
 PAPER_DIR = "results/paper"
 
 
+def paper_study(role):
+    """The config's study for a role of a figure: ``role`` or ``paper_<role>``."""
+    return study_name(role, STUDIES)
+
+
 def paper_enabled(fig):
     """Whether the config defines every study figure ``fig`` is drawn from."""
-    return all(name in STUDIES for name in PAPER_FIGURES[fig].uses)
+    return all(paper_study(role) for role in PAPER_FIGURES[fig].uses)
 
 
 def paper_figure_targets():
@@ -33,9 +39,11 @@ def all_targets():
 
 
 def paper_inputs(fig):
+    if not paper_enabled(fig):
+        return {}
     return {
-        key: f"results/{study}/{kind}.nc"
-        for key, study, kind in PAPER_FIGURES[fig].inputs
+        key: f"results/{paper_study(role)}/{kind}.nc"
+        for key, role, kind in PAPER_FIGURES[fig].inputs
     }
 
 
@@ -56,12 +64,12 @@ def paper_outputs(fig):
 def paper_params(fig):
     """Figure id, the definitions of its studies and the defaults (rerun triggers),
     root seed and code version."""
-    uses = PAPER_FIGURES[fig].uses
+    names = [paper_study(role) for role in PAPER_FIGURES[fig].uses]
     return {
         "figure": fig,
         "studies": json.dumps(
             {
-                "studies": {s: STUDIES[s] for s in uses if s in STUDIES},
+                "studies": {name: STUDIES[name] for name in names if name},
                 "defaults": config["defaults"],
             },
             sort_keys=True,
