@@ -6,13 +6,13 @@
    numeric ``SLURM_JOB_ID``, its chunk's netCDF attribute ``slurm_job_id`` holds the same
    id, the ids are distinct, and slurmctld knows each one as a COMPLETED job whose
    comment names that chunk (``scontrol show job``; finished jobs stay visible for
-   MinJobAge = 300 s). LOCAL_DIR's logs must say ``SLURM_JOB_ID=none``.
+   MinJobAge, 3600 s on the CI cluster). LOCAL_DIR's logs must say ``SLURM_JOB_ID=none``.
 2. The results are the same bit for bit: both runs made the same files under
    ``results/``; every netCDF file has the same dimensions, coordinates, variables,
    dtypes, attributes and the same bytes in every array (the SLURM job id attribute
    excepted), and every other file (PNG figures) is byte-identical. SVG files are
    compared after removing what matplotlib makes different in every process: the
-   <dc:date> timestamp and the random salt of its clip-path/marker ids (ids are
+   <dc:date> timestamp and the random salt of its clip-path/marker/image ids (ids are
    renumbered in order of appearance).
 
 Exits 1 with one line per problem, 0 with a summary line.
@@ -52,7 +52,9 @@ def scontrol(job_id: str) -> dict:
     if out.returncode != 0:
         return {}
     return dict(
-        f.split("=", 1) for f in out.stdout.split() if "=" in f and not f.startswith("=")
+        f.split("=", 1)
+        for f in out.stdout.split()
+        if "=" in f and not f.startswith("=")
     )
 
 
@@ -60,12 +62,18 @@ def check_slurm_jobs(local: Path, slurm: Path, problems: list[str]) -> int:
     logs = sorted(slurm.glob("logs/*/evaluate_*.log"))
     if not logs:
         problems.append(f"{slurm}: no evaluation logs (logs/*/evaluate_*.log)")
+    for nc in sorted(slurm.glob("results/*/chunks/*.nc")):
+        log = slurm / "logs" / nc.parent.parent.name / f"evaluate_{nc.stem}.log"
+        if not log.is_file():
+            problems.append(f"{nc}: no evaluation log {log}")
     seen = {}
     for log in logs:
         study, chunk = log.parent.name, log.stem.removeprefix("evaluate_")
         job = job_id_of_log(log)
         if job is None or not job.isdigit():
-            problems.append(f"{log}: first line {first_line(log)!r} has no SLURM_JOB_ID")
+            problems.append(
+                f"{log}: first line {first_line(log)!r} has no SLURM_JOB_ID"
+            )
             continue
         if job in seen:
             problems.append(f"{log}: SLURM job {job} also ran {seen[job]}")
@@ -94,7 +102,7 @@ def check_slurm_jobs(local: Path, slurm: Path, problems: list[str]) -> int:
     return len(seen)
 
 
-SVG_ID = re.compile(r"\b[pm][0-9a-f]{10}\b")
+SVG_ID = re.compile(r"\b(?:p|m|image)[0-9a-f]{10}\b")
 
 
 def svg_text(path: Path) -> str:
@@ -105,9 +113,10 @@ def svg_text(path: Path) -> str:
 
 
 def same_netcdf(a: Path, b: Path, problems: list[str]) -> None:
-    with xr.open_dataset(a, decode_cf=False) as x, xr.open_dataset(
-        b, decode_cf=False
-    ) as y:
+    with (
+        xr.open_dataset(a, decode_cf=False) as x,
+        xr.open_dataset(b, decode_cf=False) as y,
+    ):
         if dict(x.sizes) != dict(y.sizes):
             problems.append(f"{b}: dimensions {dict(y.sizes)} != {dict(x.sizes)}")
             return
@@ -118,7 +127,9 @@ def same_netcdf(a: Path, b: Path, problems: list[str]) -> None:
             problems.append(f"{b}: global attributes differ: {', '.join(diff)}")
         names_x, names_y = set(x.variables), set(y.variables)
         if names_x != names_y:
-            problems.append(f"{b}: variables {sorted(names_x ^ names_y)} in one run only")
+            problems.append(
+                f"{b}: variables {sorted(names_x ^ names_y)} in one run only"
+            )
         for name in sorted(names_x & names_y):
             vx, vy = x.variables[name], y.variables[name]
             if vx.dims != vy.dims or vx.dtype != vy.dtype:
@@ -136,8 +147,12 @@ def same_netcdf(a: Path, b: Path, problems: list[str]) -> None:
 
 
 def check_results(local: Path, slurm: Path, problems: list[str]) -> int:
-    files_l = {p.relative_to(local) for p in (local / "results").rglob("*") if p.is_file()}
-    files_s = {p.relative_to(slurm) for p in (slurm / "results").rglob("*") if p.is_file()}
+    files_l = {
+        p.relative_to(local) for p in (local / "results").rglob("*") if p.is_file()
+    }
+    files_s = {
+        p.relative_to(slurm) for p in (slurm / "results").rglob("*") if p.is_file()
+    }
     for rel in sorted(files_l ^ files_s):
         problems.append(f"{rel}: made by one run only")
     if not files_l:

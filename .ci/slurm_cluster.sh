@@ -166,8 +166,10 @@ AccountingStoragePort=6819
 AccountingStoragePass=$WORK/munge/munge.socket.2"
   fi
 
-  # MinJobAge=300 (the default, spelled out): squeue-based status checks see a finished
-  # job for that long; the executor plugin polls at most every 180 s.
+  # MinJobAge: slurmctld forgets a finished job after that many seconds (default 300).
+  # squeue-based status checks need it >= 3 x the plugin's first-check delay, and the
+  # stage's check asks `scontrol show job` about every evaluation job after the run,
+  # so keep them for an hour.
   cat >"$WORK/etc/slurm.conf" <<CONF
 ClusterName=ci
 SlurmctldHost=$host(127.0.0.1)
@@ -194,7 +196,7 @@ JobAcctGatherType=jobacct_gather/none
 JobCompType=jobcomp/none
 MpiDefault=none
 ReturnToService=2
-MinJobAge=300
+MinJobAge=3600
 KillWait=5
 NodeName=$host NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$mem State=UNKNOWN
 PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP

@@ -9,7 +9,7 @@
 #   3. check that every evaluation job ran as its own SLURM job and that both runs made
 #      the same results bit for bit (.ci/check_slurm_run.py);
 #   4. failure test: .ci/slurm_fail.yaml (a study whose evaluations fail at run time)
-#      through the profile must exit non-zero, promptly, naming the failed samples;
+#      through the profile must exit non-zero within its bound, naming the failed samples;
 #   5. stop every daemon it started, by PID, also on failure or interruption (trap).
 #
 # Every Snakemake call is bounded by `timeout -k`. BDPD_SLURM_ACCOUNTING=1 runs the same
@@ -84,17 +84,18 @@ mkdir -p "$WORK/local" "$WORK/slurm" "$WORK/fail"
 # The local reference run shares the two cores with the cluster run, whose jobs leave
 # them idle between status checks; it runs in the background (its PID is ours to stop).
 say "local run of config/smoke.yaml (-j2), in the background"
-timeout -k 20 420 python -m snakemake -s "$REPO/Snakefile" -d "$WORK/local" -j2 all \
+timeout -k 20 600 python -m snakemake -s "$REPO/Snakefile" -d "$WORK/local" -j2 all \
   --configfile "$SMOKE" >"$WORK/local.log" 2>&1 &
 LOCAL_PID=$! # timeout's PID: a TERM to it is passed on to Snakemake
 
 say "SLURM run of config/smoke.yaml (${PROFILE_ARGS[*]})"
 t=$SECONDS
 status=0
-smk 420 "$WORK/slurm.log" "${PROFILE_ARGS[@]}" -d "$WORK/slurm" all --configfile "$SMOKE" || status=$?
+smk 600 "$WORK/slurm.log" "${PROFILE_ARGS[@]}" -d "$WORK/slurm" all --configfile "$SMOKE" || status=$?
 if [ "$status" -ne 0 ]; then
   tail -n 60 "$WORK/slurm.log" >&2
-  fail "SLURM run failed (exit $status$([ "$status" = 124 ] && echo ': timed out'))"
+  case "$status" in 124 | 137) fail "SLURM run timed out (exit $status)" ;; esac
+  fail "SLURM run failed (exit $status)"
 fi
 say "SLURM run done in $((SECONDS - t))s: $(grep -c 'has been submitted with SLURM jobid' "$WORK/slurm.log") SLURM jobs"
 status=0
@@ -112,11 +113,9 @@ python .ci/check_slurm_run.py "$WORK/local" "$WORK/slurm" || fail "SLURM run dif
 # --- 4. a deliberately failing job ends the run with a clear message --------------------
 say "failure test: .ci/slurm_fail.yaml through the profile"
 t=$SECONDS
-set +e
+status=0
 smk 180 "$WORK/fail.log" "${PROFILE_ARGS[@]}" -d "$WORK/fail" results/fail_sobol/sobol.nc \
-  --configfile "$REPO/.ci/slurm_fail.yaml"
-status=$?
-set -e
+  --configfile "$REPO/.ci/slurm_fail.yaml" || status=$?
 elapsed=$((SECONDS - t))
 case "$status" in
 0) fail "the failing run exited 0" ;;
