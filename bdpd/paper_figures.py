@@ -2,7 +2,8 @@
 
 Every figure of the paper (:data:`FIGURES`) has
 
-* a **data** function ``FIG_data(inputs, studies, defaults, seed)`` that returns an
+* a **data** function ``FIG_data(inputs, studies, defaults, seed, names)`` (called
+  through :func:`figure_data`) that returns an
   :class:`xarray.Dataset` holding exactly the arrays the figure plots (SI units, CF
   ``units``/``long_name``; ``attrs["figure"]`` names the figure). It reads the
   ``samples.nc`` / ``design.nc`` of the figure's studies; where a design cannot express
@@ -19,9 +20,9 @@ resolution, :data:`DPI`) and ``figNN.svg``; :func:`redraw` (or ``python -m
 bdpd.paper_figures results/paper/fig07.nc -o fig07.png``) re-styles a figure from its
 netCDF file alone, without any simulation.
 
-Studies are found by name (:data:`FIGURES`, ``studies``): ``beam_damage``,
-``truck_error`` and ``paper_*`` in ``config/config.yaml`` (small versions in
-``config/smoke.yaml``). Conventions of the figures: x is the position along the bridge
+Studies are found by name (:attr:`FigureSpec.uses`, :func:`study_name`: study ``X``,
+else ``paper_X``): ``beam_damage``, ``truck_error`` and ``paper_*`` in
+``config/config.yaml``, small versions in ``config/smoke.yaml``. Conventions of the figures: x is the position along the bridge
 [m] from the support the vehicle enters by; BDPD = AP(damaged) - AP(healthy) in mm;
 one line per crack depth (fraction of the section depth H, shown in %) in a
 sequential palette; panels (a)-(c) as in the paper.
