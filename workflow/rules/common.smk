@@ -42,19 +42,30 @@ def chunk_size(name):
     return STUDIES[name].get("chunk_size", CHUNK_SIZE)
 
 
-def _code_version():
-    """bdpd version plus a hash of its sources: editing bdpd reruns what depends on it."""
+DRAWING_MODULES = ("plots.py", "paper_figures.py")
+
+
+def _code_version(*, drawing: bool):
+    """bdpd version plus a hash of its sources: editing bdpd reruns what depends on it.
+
+    ``drawing=False`` hashes everything but the drawing modules (the simulations and
+    analyses depend on it), ``drawing=True`` only those (the figures depend on both),
+    so re-styling a figure does not rerun a single simulation.
+    """
     import hashlib
 
     root = Path(bdpd.__file__).parent
     h = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):
+        if (path.name in DRAWING_MODULES) != drawing:
+            continue
         h.update(path.relative_to(root).as_posix().encode())
         h.update(path.read_bytes())
     return f"{bdpd.__version__}+{h.hexdigest()[:12]}"
 
 
-CODE_VERSION = _code_version()
+CODE_VERSION = _code_version(drawing=False)
+DRAWING_VERSION = _code_version(drawing=True)
 
 # Every job is single-threaded (threads: 1) and -j sets the parallelism: keep BLAS from
 # starting threads of its own in each job (oversubscribed cores run the dense eigen-

@@ -75,6 +75,6 @@ def paper_params(fig):
             sort_keys=True,
         ),
         "seed": config["seed"],
-        "code": CODE_VERSION,
+        "code": f"{CODE_VERSION}/{DRAWING_VERSION}",
     }
 

@@ -18,6 +18,7 @@ rule plot_sobol:
         ),
     params:
         draw="draw_sobol",
+        code=DRAWING_VERSION,
         evaluations=study_evaluations,
         seed=config["seed"],
     resources:
@@ -45,6 +46,7 @@ rule plot_summary:
         ),
     params:
         draw="draw_summary",
+        code=DRAWING_VERSION,
         evaluations=study_evaluations,
         seed=config["seed"],
     resources:
@@ -72,6 +74,7 @@ rule plot_curves:
         ),
     params:
         draw="draw_curves",
+        code=DRAWING_VERSION,
         study=study_json,
         evaluations=study_evaluations,
         seed=config["seed"],
@@ -100,6 +103,7 @@ rule plot_scatter:
         ),
     params:
         draw="draw_scatter",
+        code=DRAWING_VERSION,
         study=study_json,
         evaluations=study_evaluations,
         seed=config["seed"],
@@ -142,6 +146,7 @@ rule plot_detection:
         ),
     params:
         draw="draw_detection",
+        code=DRAWING_VERSION,
         evaluations=study_evaluations,
         seed=config["seed"],
     resources:
