@@ -31,14 +31,18 @@ WORK=$(mktemp -d "${TMPDIR:-/tmp}/bdpd-slurm.XXXXXX")
 chmod 755 "$WORK"
 CLUSTER="$WORK/cluster"
 
-LOCAL_PID=
+# Snakemake runs go to the background and the script `wait`s for them: bash runs a trap
+# only between commands, and `wait` is the one that a signal interrupts at once.
+CHILDREN=() # PIDs of the `timeout` wrappers still running
 cleanup() {
-  local status=$?
+  local status=$? pid
   trap - EXIT INT TERM
-  if [ -n "$LOCAL_PID" ]; then # the background local run, through its timeout
-    kill -TERM "$LOCAL_PID" 2>/dev/null || true
-    wait "$LOCAL_PID" 2>/dev/null || true
-  fi
+  for pid in "${CHILDREN[@]}"; do # TERM to timeout is passed on to Snakemake, KILL 20 s later
+    kill -TERM "$pid" 2>/dev/null || true
+  done
+  for pid in "${CHILDREN[@]}"; do
+    wait "$pid" 2>/dev/null || true
+  done
   bash "$REPO/.ci/slurm_cluster.sh" down "$CLUSTER" || status=1
   if [ "${BDPD_SLURM_KEEP:-0}" = 1 ] || [ "$status" -ne 0 ]; then
     say "scratch directory kept: $WORK"
@@ -74,33 +78,44 @@ if [ "$ACCOUNTING" = 1 ]; then
   PROFILE_ARGS+=(--slurm-status-command sacct)
 fi
 
-smk() { # smk LIMIT_S LOGFILE ARGS...: one bounded Snakemake call from the repository root
+start() { # start LIMIT_S LOGFILE ARGS...: one bounded Snakemake run in the background
   local limit=$1 logfile=$2
   shift 2
-  timeout -k 20 "$limit" python -m snakemake -s "$REPO/Snakefile" "$@" >"$logfile" 2>&1
+  timeout -k 20 "$limit" python -m snakemake -s "$REPO/Snakefile" "$@" >"$logfile" 2>&1 &
+  STARTED=$!
+  CHILDREN+=("$STARTED")
+}
+
+finish() { # finish PID: its exit status in $status
+  status=0
+  wait "$1" || status=$?
+  local keep=() pid
+  for pid in "${CHILDREN[@]}"; do [ "$pid" = "$1" ] || keep+=("$pid"); done
+  CHILDREN=("${keep[@]}")
+}
+
+smk() { # smk LIMIT_S LOGFILE ARGS...: a bounded Snakemake run; exit status in $status
+  start "$@"
+  finish "$STARTED"
 }
 
 mkdir -p "$WORK/local" "$WORK/slurm" "$WORK/fail"
 # The local reference run shares the two cores with the cluster run, whose jobs leave
 # them idle between status checks; it runs in the background (its PID is ours to stop).
 say "local run of config/smoke.yaml (-j2), in the background"
-timeout -k 20 600 python -m snakemake -s "$REPO/Snakefile" -d "$WORK/local" -j2 all \
-  --configfile "$SMOKE" >"$WORK/local.log" 2>&1 &
-LOCAL_PID=$! # timeout's PID: a TERM to it is passed on to Snakemake
+start 600 "$WORK/local.log" -d "$WORK/local" -j2 all --configfile "$SMOKE"
+LOCAL_PID=$STARTED
 
 say "SLURM run of config/smoke.yaml (${PROFILE_ARGS[*]})"
 t=$SECONDS
-status=0
-smk 600 "$WORK/slurm.log" "${PROFILE_ARGS[@]}" -d "$WORK/slurm" all --configfile "$SMOKE" || status=$?
+smk 600 "$WORK/slurm.log" "${PROFILE_ARGS[@]}" -d "$WORK/slurm" all --configfile "$SMOKE"
 if [ "$status" -ne 0 ]; then
   tail -n 60 "$WORK/slurm.log" >&2
   case "$status" in 124 | 137) fail "SLURM run timed out (exit $status)" ;; esac
   fail "SLURM run failed (exit $status)"
 fi
 say "SLURM run done in $((SECONDS - t))s: $(grep -c 'has been submitted with SLURM jobid' "$WORK/slurm.log") SLURM jobs"
-status=0
-wait "$LOCAL_PID" || status=$?
-LOCAL_PID=
+finish "$LOCAL_PID"
 if [ "$status" -ne 0 ]; then
   tail -n 40 "$WORK/local.log" >&2
   fail "local run failed (exit $status)"
@@ -113,9 +128,8 @@ python .ci/check_slurm_run.py "$WORK/local" "$WORK/slurm" || fail "SLURM run dif
 # --- 4. a deliberately failing job ends the run with a clear message --------------------
 say "failure test: .ci/slurm_fail.yaml through the profile"
 t=$SECONDS
-status=0
 smk 180 "$WORK/fail.log" "${PROFILE_ARGS[@]}" -d "$WORK/fail" results/fail_sobol/sobol.nc \
-  --configfile "$REPO/.ci/slurm_fail.yaml" || status=$?
+  --configfile "$REPO/.ci/slurm_fail.yaml"
 elapsed=$((SECONDS - t))
 case "$status" in
 0) fail "the failing run exited 0" ;;
