@@ -8,6 +8,7 @@ min_version("9.0")
 # The default config file, config/config.yaml, comes from the default profile
 # (profiles/default -> workflow/profiles/default); --configfile replaces it.
 
+
 include: "workflow/rules/common.smk"
 include: "workflow/rules/design.smk"
 include: "workflow/rules/evaluate.smk"
@@ -21,9 +22,9 @@ report: "workflow/report/workflow.rst"
 
 
 rule all:
+    default_target: True
     input:
         all_targets(),  # every study's outputs and the paper figures (figures.smk)
-    default_target: True
 
 
 # The figures of the paper, regenerated: results/paper/figNN.{png,svg,nc}

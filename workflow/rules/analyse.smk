@@ -3,18 +3,18 @@ rule sobol:
         samples="results/{study}/samples.nc",
     output:
         sobol="results/{study}/sobol.nc",
-    params:
-        study=study_json,
-        seed=config["seed"],
-        code=CODE_VERSION,
-    resources:
-        runtime=post_runtime,
-        mem_mb=post_mem_mb,
-    threads: 1
     log:
         "logs/{study}/sobol.log",
     conda:
         "../envs/bdpd.yaml"
+    threads: 1
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
+    params:
+        study=study_json,
+        seed=config["seed"],
+        code=CODE_VERSION,
     script:
         "../scripts/sobol.py"
 
@@ -24,17 +24,17 @@ rule summary:
         samples="results/{study}/samples.nc",
     output:
         summary="results/{study}/summary.nc",
-    params:
-        study=study_json,
-        code=CODE_VERSION,
-    resources:
-        runtime=post_runtime,
-        mem_mb=post_mem_mb,
-    threads: 1
     log:
         "logs/{study}/summary.log",
     conda:
         "../envs/bdpd.yaml"
+    threads: 1
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
+    params:
+        study=study_json,
+        code=CODE_VERSION,
     script:
         "../scripts/summary.py"
 
@@ -44,17 +44,17 @@ rule detection:
         samples="results/{study}/samples.nc",
     output:
         detection="results/{study}/detection.nc",
-    params:
-        study=study_json,
-        seed=config["seed"],
-        code=CODE_VERSION,
-    resources:
-        runtime=post_runtime,
-        mem_mb=post_mem_mb,
-    threads: 1
     log:
         "logs/{study}/detection.log",
     conda:
         "../envs/bdpd.yaml"
+    threads: 1
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
+    params:
+        study=study_json,
+        seed=config["seed"],
+        code=CODE_VERSION,
     script:
         "../scripts/detection.py"

@@ -18,7 +18,6 @@ from bdpd.study import (
     validate_study,
 )
 
-
 if not config:
     raise ValueError(
         "no configuration: run with the default profile (config/config.yaml) or "
@@ -165,8 +164,17 @@ MEM_SAFETY = 1.5
 MIN_MEM_MB = 1000
 # scenario keys that define a crossing: a study that varies one builds new crossings
 # for its rows instead of reusing the chunk's (bdpd.scenario._crossing_key)
-CROSSING_KEYS = ("bridge.", "damage.", "vehicle.speed", "road.approach", "measurement.dt")
-PLATE_TRACK_KEYS = ("road.track", "wander.")  # the plate's crossing depends on the track
+CROSSING_KEYS = (
+    "bridge.",
+    "damage.",
+    "vehicle.speed",
+    "road.approach",
+    "measurement.dt",
+)
+PLATE_TRACK_KEYS = (
+    "road.track",
+    "wander.",
+)  # the plate's crossing depends on the track
 
 
 def _extreme(study, base, path, pick):

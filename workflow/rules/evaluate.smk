@@ -3,21 +3,21 @@ rule evaluate:
         design="results/{study}/design.nc",
     output:
         chunk="results/{study}/chunks/{chunk}.nc",
-    params:
-        study=study_json,
-        rows=chunk_rows,
-        seed=config["seed"],
-        code=CODE_VERSION,
-    resources:
-        runtime=evaluate_runtime,
-        mem_mb=evaluate_mem_mb,
-    threads: 1
     log:
         "logs/{study}/evaluate_{chunk}.log",
     benchmark:
         "logs/{study}/evaluate_{chunk}.benchmark.tsv"
     conda:
         "../envs/bdpd.yaml"
+    threads: 1
+    resources:
+        runtime=evaluate_runtime,
+        mem_mb=evaluate_mem_mb,
+    params:
+        study=study_json,
+        rows=chunk_rows,
+        seed=config["seed"],
+        code=CODE_VERSION,
     script:
         "../scripts/evaluate.py"
 
@@ -28,15 +28,15 @@ rule gather:
         chunks=chunk_files,
     output:
         samples="results/{study}/samples.nc",
-    params:
-        code=CODE_VERSION,
-    resources:
-        runtime=post_runtime,
-        mem_mb=post_mem_mb,
-    threads: 1
     log:
         "logs/{study}/gather.log",
     conda:
         "../envs/bdpd.yaml"
+    threads: 1
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
+    params:
+        code=CODE_VERSION,
     script:
         "../scripts/gather.py"

@@ -10,12 +10,12 @@ rule paper_fig05:
         **paper_inputs("fig05"),
     output:
         **paper_outputs("fig05"),
-    params:
-        **paper_params("fig05"),
     log:
         "logs/paper/fig05.log",
     conda:
         "../envs/bdpd.yaml"
+    params:
+        **paper_params("fig05"),
     script:
         "../scripts/figure.py"
 
@@ -25,12 +25,12 @@ rule paper_fig07:
         **paper_inputs("fig07"),
     output:
         **paper_outputs("fig07"),
-    params:
-        **paper_params("fig07"),
     log:
         "logs/paper/fig07.log",
     conda:
         "../envs/bdpd.yaml"
+    params:
+        **paper_params("fig07"),
     script:
         "../scripts/figure.py"
 
@@ -40,12 +40,12 @@ rule paper_fig09:
         **paper_inputs("fig09"),
     output:
         **paper_outputs("fig09"),
-    params:
-        **paper_params("fig09"),
     log:
         "logs/paper/fig09.log",
     conda:
         "../envs/bdpd.yaml"
+    params:
+        **paper_params("fig09"),
     script:
         "../scripts/figure.py"
 
@@ -55,12 +55,12 @@ rule paper_fig10:
         **paper_inputs("fig10"),
     output:
         **paper_outputs("fig10"),
-    params:
-        **paper_params("fig10"),
     log:
         "logs/paper/fig10.log",
     conda:
         "../envs/bdpd.yaml"
+    params:
+        **paper_params("fig10"),
     script:
         "../scripts/figure.py"
 
@@ -70,12 +70,12 @@ rule paper_fig11:
         **paper_inputs("fig11"),
     output:
         **paper_outputs("fig11"),
-    params:
-        **paper_params("fig11"),
     log:
         "logs/paper/fig11.log",
     conda:
         "../envs/bdpd.yaml"
+    params:
+        **paper_params("fig11"),
     script:
         "../scripts/figure.py"
 
@@ -85,12 +85,12 @@ rule paper_fig12:
         **paper_inputs("fig12"),
     output:
         **paper_outputs("fig12"),
-    params:
-        **paper_params("fig12"),
     log:
         "logs/paper/fig12.log",
     conda:
         "../envs/bdpd.yaml"
+    params:
+        **paper_params("fig12"),
     script:
         "../scripts/figure.py"
 
@@ -100,12 +100,12 @@ rule paper_fig13:
         **paper_inputs("fig13"),
     output:
         **paper_outputs("fig13"),
-    params:
-        **paper_params("fig13"),
     log:
         "logs/paper/fig13.log",
     conda:
         "../envs/bdpd.yaml"
+    params:
+        **paper_params("fig13"),
     script:
         "../scripts/figure.py"
 
@@ -115,12 +115,12 @@ rule paper_fig14:
         **paper_inputs("fig14"),
     output:
         **paper_outputs("fig14"),
-    params:
-        **paper_params("fig14"),
     log:
         "logs/paper/fig14.log",
     conda:
         "../envs/bdpd.yaml"
+    params:
+        **paper_params("fig14"),
     script:
         "../scripts/figure.py"
 
@@ -130,12 +130,12 @@ rule paper_fig15:
         **paper_inputs("fig15"),
     output:
         **paper_outputs("fig15"),
-    params:
-        **paper_params("fig15"),
     log:
         "logs/paper/fig15.log",
     conda:
         "../envs/bdpd.yaml"
+    params:
+        **paper_params("fig15"),
     script:
         "../scripts/figure.py"
 
@@ -145,12 +145,12 @@ rule paper_fig16:
         **paper_inputs("fig16"),
     output:
         **paper_outputs("fig16"),
-    params:
-        **paper_params("fig16"),
     log:
         "logs/paper/fig16.log",
     conda:
         "../envs/bdpd.yaml"
+    params:
+        **paper_params("fig16"),
     script:
         "../scripts/figure.py"
 
@@ -160,15 +160,15 @@ rule paper_fig17:
         **paper_inputs("fig17"),
     output:
         **paper_outputs("fig17"),
-    params:
-        **paper_params("fig17"),
-    # the realisation builds a plate crossing per transverse position (~0.3-1 s each)
-    resources:
-        runtime=30,
-        mem_mb=4000,
     log:
         "logs/paper/fig17.log",
     conda:
         "../envs/bdpd.yaml"
+    # the realisation builds a plate crossing per transverse position (~0.3-1 s each)
+    resources:
+        runtime=30,
+        mem_mb=4000,
+    params:
+        **paper_params("fig17"),
     script:
         "../scripts/figure.py"

@@ -77,4 +77,3 @@ def paper_params(fig):
         "seed": config["seed"],
         "code": f"{CODE_VERSION}/{DRAWING_VERSION}",
     }
-

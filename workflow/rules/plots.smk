@@ -16,19 +16,19 @@ rule plot_sobol:
             subcategory="{study}",
             labels={"study": "{study}", "figure": "convergence"},
         ),
+    log:
+        "logs/{study}/plot_sobol.log",
+    conda:
+        "../envs/bdpd.yaml"
+    threads: 1
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
     params:
         draw="draw_sobol",
         code=DRAWING_VERSION,
         evaluations=study_evaluations,
         seed=config["seed"],
-    resources:
-        runtime=post_runtime,
-        mem_mb=post_mem_mb,
-    threads: 1
-    log:
-        "logs/{study}/plot_sobol.log",
-    conda:
-        "../envs/bdpd.yaml"
     script:
         "../scripts/plot.py"
 
@@ -44,19 +44,19 @@ rule plot_summary:
             subcategory="{study}",
             labels={"study": "{study}", "figure": "outputs per level"},
         ),
+    log:
+        "logs/{study}/plot_summary.log",
+    conda:
+        "../envs/bdpd.yaml"
+    threads: 1
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
     params:
         draw="draw_summary",
         code=DRAWING_VERSION,
         evaluations=study_evaluations,
         seed=config["seed"],
-    resources:
-        runtime=post_runtime,
-        mem_mb=post_mem_mb,
-    threads: 1
-    log:
-        "logs/{study}/plot_summary.log",
-    conda:
-        "../envs/bdpd.yaml"
     script:
         "../scripts/plot.py"
 
@@ -72,20 +72,20 @@ rule plot_curves:
             subcategory="{study}",
             labels={"study": "{study}", "figure": "BDPD curves"},
         ),
+    log:
+        "logs/{study}/plot_curves.log",
+    conda:
+        "../envs/bdpd.yaml"
+    threads: 1
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
     params:
         draw="draw_curves",
         code=DRAWING_VERSION,
         study=study_json,
         evaluations=study_evaluations,
         seed=config["seed"],
-    resources:
-        runtime=post_runtime,
-        mem_mb=post_mem_mb,
-    threads: 1
-    log:
-        "logs/{study}/plot_curves.log",
-    conda:
-        "../envs/bdpd.yaml"
     script:
         "../scripts/plot.py"
 
@@ -101,20 +101,20 @@ rule plot_scatter:
             subcategory="{study}",
             labels={"study": "{study}", "figure": "outputs vs factors"},
         ),
+    log:
+        "logs/{study}/plot_scatter.log",
+    conda:
+        "../envs/bdpd.yaml"
+    threads: 1
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
     params:
         draw="draw_scatter",
         code=DRAWING_VERSION,
         study=study_json,
         evaluations=study_evaluations,
         seed=config["seed"],
-    resources:
-        runtime=post_runtime,
-        mem_mb=post_mem_mb,
-    threads: 1
-    log:
-        "logs/{study}/plot_scatter.log",
-    conda:
-        "../envs/bdpd.yaml"
     script:
         "../scripts/plot.py"
 
@@ -144,18 +144,18 @@ rule plot_detection:
             subcategory="{study}",
             labels={"study": "{study}", "figure": "POD vs passes"},
         ),
+    log:
+        "logs/{study}/plot_detection.log",
+    conda:
+        "../envs/bdpd.yaml"
+    threads: 1
+    resources:
+        runtime=post_runtime,
+        mem_mb=post_mem_mb,
     params:
         draw="draw_detection",
         code=DRAWING_VERSION,
         evaluations=study_evaluations,
         seed=config["seed"],
-    resources:
-        runtime=post_runtime,
-        mem_mb=post_mem_mb,
-    threads: 1
-    log:
-        "logs/{study}/plot_detection.log",
-    conda:
-        "../envs/bdpd.yaml"
     script:
         "../scripts/plot.py"
