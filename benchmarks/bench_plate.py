@@ -18,11 +18,10 @@ import argparse
 import json
 import os
 import platform
-import statistics
-import time
 
 import numpy as np
 import scipy
+from _timing import median_ms
 
 from bdpd.inversion import apparent_profile
 from bdpd.modal import modal_bridge
@@ -31,16 +30,6 @@ from bdpd.road import iso8608_profile
 from bdpd.simulation import wheel_track
 from bdpd.vbi import crossing, simulate_pass
 from bdpd.vehicle import QuarterCar
-
-
-def median_ms(fn, repeat: int) -> float:
-    fn()  # warm up
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return 1e3 * statistics.median(times)
 
 
 def main() -> None:
