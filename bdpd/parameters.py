@@ -44,7 +44,10 @@ from bdpd.plate import ELEMENTS_Y, POISSON, TRACK_FRACTION
 from bdpd.road import COHERENCE_MODELS, ISO_CLASSES, LANE_WIDTH, ROAD_CLASS, SPACING
 from bdpd.spec import Param, check, jsonable, schema_of
 from bdpd.vbi import APPROACH, DT, SOLVERS, SPEED, TOLERANCE
-from bdpd.vehicle import QuarterCar
+from bdpd.vehicle import MODELS, PROPERTY_NAMES, QuarterCar
+
+VEHICLE_MODELS = tuple(m for m in MODELS if m != "linear") + ("linear",)
+"""Values of ``vehicle.model`` (``linear``: a user-defined vehicle, by vehicle.file)."""
 
 # ------------------------------------------------------------------------- the spec
 
@@ -69,19 +72,55 @@ def _vehicle() -> tuple[Param, ...]:
         )
         for name, text, unit in rows
     )
+    models = (
+        Param(
+            "vehicle.model",
+            "quarter_car",
+            "Vehicle model: quarter_car (the paper's; the vehicle.* properties above), "
+            "half_car or articulated_5axle (their shipped defaults, bdpd/vehicle/data; "
+            "override with vehicle.properties), or the model of vehicle.file.",
+            kind="choice",
+            choices=VEHICLE_MODELS,
+        ),
+        Param(
+            "vehicle.file",
+            None,
+            "A vehicle file (YAML, the CLI's --vehicle; path relative to the working "
+            "directory); vehicle.model must name its model.",
+            kind="text",
+            noun="a path",
+            nullable=True,
+            null_means="the model's own properties",
+        ),
+        Param(
+            "vehicle.properties",
+            None,
+            "Inline properties of vehicle.model other than quarter_car, as in a "
+            "vehicle file (e.g. {axle_mass: [900, 900]}): they replace the model's "
+            "defaults key by key.",
+            kind="mapping",
+            nullable=True,
+            null_means="the model's defaults",
+        ),
+    )
+    extra = (
+        ("body_pitch_inertia", "I_B, body pitch inertia (half car, truck)"),
+        ("tyre_damping", "c_t, tyre damping (half car, truck)"),
+    )
     inversion = tuple(
         Param(
             f"inversion.{name}",
             1.0,
-            f"Multiplier of {text.split(',')[0]} in the inversion's model (paper §7.3).",
+            f"Multiplier of {text.split(',')[0]} in the inversion's model (paper "
+            "§7.3; a multi-axle vehicle: of every axle's, body's or tyre's value).",
             "1",
             noun="a multiplier",
             low=0.0,
             low_open=True,
         )
-        for name, text, _ in rows
+        for name, text in (*((n, t) for n, t, _ in rows), *extra)
     )
-    return true, inversion
+    return (*true, *models), inversion
 
 
 _TRUE_VEHICLE, _INVERSION_VEHICLE = _vehicle()

@@ -18,7 +18,10 @@ sample) passes its own ``carpet``.
 """
 
 import copy
+import functools
+import json
 import math
+from pathlib import Path
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -31,9 +34,17 @@ from bdpd.measurement import MeasuredPass, measure_pass
 from bdpd.modal import modal_bridge
 from bdpd.road import Carpet, SmoothProfile, iso8608_carpet
 from bdpd.simulation import beam_damage
-from bdpd.vbi import Crossing, crossing, simulate_pass
+from bdpd.vbi import AxleCrossing, Crossing, axle_crossing, crossing, simulate_pass
 from bdpd.vbi.kinematics import pass_kinematics
-from bdpd.vehicle import PROPERTY_NAMES, QuarterCar
+from bdpd.vehicle import (
+    PROPERTY_NAMES,
+    QuarterCar,
+    as_linear,
+    load_vehicle,
+    vehicle_file,
+    vehicle_from_dict,
+)
+from bdpd.vehicle.scaling import SCALED_PROPERTIES, scaled_vehicle
 
 DEFAULTS: dict[str, dict] = parameters.defaults()
 """Every scenario key with its default (SI units), from the config spec
@@ -78,6 +89,7 @@ def _validate(s: dict) -> None:
     for p in parameters.SCENARIO:
         s[p.section][p.key] = parameters.check(p, s[p.section][p.key])
     _validate_supports(s)
+    _validate_vehicle(s)
     _validate_motion(s)
     width = deck_width(s)
     for which in ("baseline", "monitoring"):
@@ -179,6 +191,131 @@ def _validate_motion(s: dict) -> None:
         )
 
 
+def _validate_vehicle(s: dict) -> None:
+    """The vehicle keys: a model that can be built, inversion multipliers it has, and
+    a record that reaches the bridge end with its last axle; naming the key."""
+    v = s["vehicle"]
+    model = v["model"]
+    if model != "quarter_car":
+        changed = [
+            k for k in PROPERTY_NAMES if v[k] != parameters.defaults()["vehicle"][k]
+        ]
+        if changed:
+            raise ValueError(
+                f"vehicle.{changed[0]} is a property of the quarter car, but "
+                f"vehicle.model is {model}: give it as vehicle.properties."
+                f"{changed[0]} (or in vehicle.file)"
+            )
+    elif v["properties"] is not None:
+        raise ValueError(
+            "vehicle.properties applies to vehicle.model half_car, articulated_5axle "
+            "or a vehicle.file; the quarter car's properties are vehicle.body_mass, "
+            "vehicle.axle_mass, ..."
+        )
+    if model == "linear" and v["file"] is None:
+        raise ValueError(
+            "vehicle.model linear (a user-defined vehicle) needs vehicle.file: a "
+            "vehicle file with its matrices"
+        )
+    if v["file"] is not None and v["properties"] is not None:
+        raise ValueError(
+            "vehicle.file and vehicle.properties are either/or: put the properties in "
+            "the file"
+        )
+    vehicle, _ = vehicles(s)  # raises naming the key
+    spacing = axle_spacing(s)
+    if spacing is None:
+        return
+    length, dt = bridge_length(s), s["measurement"]["dt"]
+    try:
+        _, x1, _ = pass_kinematics(
+            length,
+            speed=v["speed"],
+            approach=s["road"]["approach"],
+            dt=dt,
+            acceleration=v["acceleration"],
+            exit=s["road"]["exit"],
+            wheelbase=spacing[-1],
+        )
+    except ValueError as err:
+        raise ValueError(f"vehicle.{err}") from None
+    reach = float(x1[-1]) - spacing[-1]
+    if reach < length - 1e-6 * max(1.0, length):
+        raise ValueError(
+            f"road.exit must be at least one step ({v['speed'] * dt:.3g} m) for "
+            f"vehicle.model {model}: with road.exit = {s['road']['exit']:g} m its last "
+            f"axle's record ends at x = {reach:.4g} m, before the bridge end "
+            f"{length:g} m"
+        )
+
+
+@functools.lru_cache(maxsize=32)
+def _built_vehicle(model: str, file: str | None, stamp: tuple, props: str, qc: str):
+    """The true vehicle (cached: a study builds the same one for every row)."""
+    if model == "quarter_car" and file is None:
+        return QuarterCar(**json.loads(qc))
+    if file is not None:
+        try:
+            vehicle = load_vehicle(file)
+        except OSError as err:
+            raise ValueError(f"vehicle.file: cannot read {file} ({err})") from None
+        except ValueError as err:
+            raise ValueError(f"vehicle.file: {err}") from None
+        found = as_linear(vehicle).model
+        if found != model:
+            raise ValueError(
+                f"vehicle.file {file} defines a {found} vehicle but vehicle.model is "
+                f"{model}: set vehicle.model: {found}"
+            )
+        return vehicle
+    from bdpd.vehicle.files import _yaml_loader
+
+    import yaml
+
+    d = yaml.load(vehicle_file(model).read_text(), Loader=_yaml_loader())  # noqa: S506
+    d.update(json.loads(props) if props else {})
+    try:
+        return vehicle_from_dict(d)
+    except ValueError as err:
+        raise ValueError(f"vehicle.properties ({model}): {err}") from None
+
+
+def true_vehicle(s: Mapping):
+    """The true vehicle of a resolved scenario (:data:`vehicle.model` and its
+    properties, file or inline)."""
+    v = s["vehicle"]
+    file = v["file"]
+    stamp = ()
+    if file is not None:
+        path = Path(file)
+        if not path.is_file():
+            raise ValueError(f"vehicle.file: no such file {file}")
+        st = path.stat()
+        stamp = (st.st_mtime_ns, st.st_size)
+    return _built_vehicle(
+        v["model"],
+        file,
+        stamp,
+        json.dumps(v["properties"], sort_keys=True) if v["properties"] else "",
+        json.dumps({k: v[k] for k in PROPERTY_NAMES}, sort_keys=True),
+    )
+
+
+def axle_spacing(s: Mapping) -> tuple[float, ...] | None:
+    """Axle positions [m] behind the first of a multi-axle vehicle (None: the quarter
+    car, one contact)."""
+    vehicle = true_vehicle(s)
+    if isinstance(vehicle, QuarterCar):
+        return None
+    return tuple(float(x) for x in as_linear(vehicle).axle_spacing)
+
+
+def wheelbase(s: Mapping) -> float:
+    """First to last axle [m] (0 for the quarter car)."""
+    spacing = axle_spacing(s)
+    return 0.0 if spacing is None else spacing[-1]
+
+
 def deck_width(s: Mapping) -> float:
     """Deck width B [m] of the scenario's bridge (Table 2 preset)."""
     return table2_section(s["bridge"]["span"]).width
@@ -214,18 +351,22 @@ class ModelCache:
         without the cache, so results do not depend on what was cached before.
         """
         plate = s["bridge"]["model"] == "plate"
+        spacing = _spacing_of(vehicle)
         key = (
             _crossing_key(s, damaged=damaged, track=y if plate else None),
+            spacing,
             y,
             carpet,  # the object itself: held by the key, so never confused with another
-            tuple(sorted(vehicle.describe().items())),
+            json.dumps(vehicle.describe(), sort_keys=True),
             s["solver"]["method"],
             s["solver"]["tol"],
         )
         if key in self._passes:
             res = self._passes.pop(key)
         else:
-            cross = self.crossing(s, damaged=damaged, track=y if plate else None)
+            cross = self.crossing(
+                s, damaged=damaged, track=y if plate else None, axle_spacing=spacing
+            )
             road = SmoothProfile() if carpet is None else carpet.track(y)
             res = simulate_pass(
                 cross,
@@ -239,12 +380,22 @@ class ModelCache:
             self._passes.pop(next(iter(self._passes)))
         return res
 
-    def crossing(self, s: Mapping, *, damaged: bool, track: float | None) -> Crossing:
-        key = _crossing_key(s, damaged=damaged, track=track)
+    def crossing(
+        self,
+        s: Mapping,
+        *,
+        damaged: bool,
+        track: float | None,
+        axle_spacing: tuple | None = None,
+    ) -> Crossing | AxleCrossing:
+        """The (cached) crossing of :func:`build_crossing`."""
+        key = (_crossing_key(s, damaged=damaged, track=track), axle_spacing)
         if key in self._store:
             value = self._store.pop(key)
         else:
-            value = build_crossing(s, damaged=damaged, track=track)
+            value = build_crossing(
+                s, damaged=damaged, track=track, axle_spacing=axle_spacing
+            )
         self._store[key] = value
         while len(self._store) > self.max_size:
             self._store.pop(next(iter(self._store)))
@@ -265,6 +416,13 @@ pairs that differ in one of them cannot share a crossing (:class:`ModelCache`)."
 
 PLATE_TRACK_KEYS = ("road.track", "wander.")
 """Keys that move the wheel across a plate deck: a plate's crossing depends on them."""
+
+
+def _spacing_of(vehicle) -> tuple | None:
+    """Axle spacing of a vehicle as a hashable tuple (None: the quarter car)."""
+    if isinstance(vehicle, QuarterCar):
+        return None
+    return tuple(float(x) for x in as_linear(vehicle).axle_spacing)
 
 
 def _crossing_key(s: Mapping, *, damaged: bool, track: float | None) -> tuple:
@@ -348,8 +506,19 @@ def is_damaged(s: Mapping) -> bool:
     return s["damage"]["depth"] > 0 or s["damage"]["bearing"] is not None
 
 
-def build_crossing(s: Mapping, *, damaged: bool, track: float | None) -> Crossing:
-    """Healthy or damaged bridge of the scenario, prepared for its passes."""
+def build_crossing(
+    s: Mapping,
+    *,
+    damaged: bool,
+    track: float | None,
+    axle_spacing: tuple | None = None,
+) -> Crossing | AxleCrossing:
+    """Healthy or damaged bridge of the scenario, prepared for its passes.
+
+    ``axle_spacing`` [m behind the first axle]: the crossing of a multi-axle vehicle
+    (:func:`bdpd.vbi.axle_crossing`); None: the quarter car's
+    (:func:`bdpd.vbi.crossing`).
+    """
     b, d = s["bridge"], s["damage"]
     depth = d["depth"] if damaged else 0.0
     if b["model"] == "beam":
@@ -402,6 +571,17 @@ def build_crossing(s: Mapping, *, damaged: bool, track: float | None) -> Crossin
             **_material(s),
         )
     bridge = modal_bridge(fe, damping_ratio=b["damping_ratio"], modes=b["modes"])
+    if axle_spacing is not None:
+        return axle_crossing(
+            bridge,
+            axle_spacing,
+            speed=s["vehicle"]["speed"],
+            approach=s["road"]["approach"],
+            dt=s["measurement"]["dt"],
+            track=track,
+            acceleration=s["vehicle"]["acceleration"],
+            exit=s["road"]["exit"],
+        )
     return crossing(
         bridge,
         speed=s["vehicle"]["speed"],
@@ -418,9 +598,10 @@ def scenario_carpet(s: Mapping, *, seed) -> Carpet | None:
     r = s["road"]
     if r["class"] == "smooth":
         return None
+    wb = wheelbase(s)  # the last axle starts wb behind, the first ends wb ahead
     return iso8608_carpet(
-        -r["approach"] - 1.0,
-        bridge_length(s) + s["road"]["exit"] + 1.0,
+        -r["approach"] - wb - 1.0,
+        bridge_length(s) + s["road"]["exit"] + wb + 1.0,
         lane_width=r["lane_width"],
         road_class=r["class"],
         gd_n0=r["gd_n0"],
@@ -449,6 +630,13 @@ class PairResult:
         Transverse wheel positions (baseline, monitoring) [m].
     contact_lost : bool
         Whether either pass lost tyre contact.
+    contact_bdpd, contact_bdpd_true : ndarray (C, G), optional
+        Multi-axle vehicle: the BDPD (and its truth) of each apparent profile (one per
+        axle or rigid axle group, ``contact_names``), each on the same bridge
+        positions ``x``; ``bdpd``/``bdpd_true`` are then their mean over the
+        contacts (the axle-averaged BDPD), and ``outputs`` its indicators.
+    contact_names : tuple of str
+        ``axle<k>`` / ``group<k>-<l>`` (empty for the quarter car).
     """
 
     x: np.ndarray
@@ -457,6 +645,9 @@ class PairResult:
     outputs: dict
     positions: tuple[float, float]
     contact_lost: bool
+    contact_bdpd: np.ndarray | None = None
+    contact_bdpd_true: np.ndarray | None = None
+    contact_names: tuple = ()
 
 
 def _pair_seed(seed) -> np.random.SeedSequence:
@@ -480,10 +671,21 @@ def _pair_seed(seed) -> np.random.SeedSequence:
     return np.random.SeedSequence(int(seed))
 
 
-def vehicles(s: Mapping) -> tuple[QuarterCar, QuarterCar]:
-    """(true vehicle, inversion's vehicle model) of a resolved scenario."""
-    vehicle = QuarterCar(**{k: s["vehicle"][k] for k in PROPERTY_NAMES})
-    return vehicle, vehicle.scaled(**{k: s["inversion"][k] for k in PROPERTY_NAMES})
+def vehicles(s: Mapping) -> tuple:
+    """(true vehicle, inversion's vehicle model) of a resolved scenario.
+
+    The inversion's model is the true vehicle with each property name scaled by its
+    ``inversion.<name>`` multiplier (:func:`bdpd.vehicle.scaling.scaled_vehicle`: for
+    a multi-axle vehicle, every axle's, body's or tyre's value of that name).
+    """
+    vehicle = true_vehicle(s)
+    try:
+        model = scaled_vehicle(
+            vehicle, {k: s["inversion"][k] for k in SCALED_PROPERTIES}
+        )
+    except ValueError as err:
+        raise ValueError(f"inversion: {err}") from None
+    return vehicle, model
 
 
 def scenario_pass(
@@ -556,7 +758,7 @@ def run_pair(
     vehicle, model = vehicles(s)
     span = bridge_length(s)
     grid = np.linspace(0.0, span, GRID_POINTS)
-    aps, truths, positions, lost = [], [], [], False
+    passes, positions, lost = [], [], False
     for which, damaged, noise_seed in (
         ("baseline", False, noise_b),
         ("monitoring", True, noise_m),
@@ -571,13 +773,17 @@ def run_pair(
             vehicle=vehicle,
             inversion_vehicle=model,
         )
-        res = m.forward
-        aps.append((res.x, m.ap))
-        truths.append((res.x, res.bridge_displacement))
+        passes.append(m)
         positions.append(wheel_position(s, which))
-        lost = lost or bool(res.contact_lost.any())
-    diff = bdpd(*aps[0], *aps[1], grid=grid)
-    true = bdpd(*truths[0], *truths[1], grid=grid)
+        lost = lost or bool(m.forward.contact_lost.any())
+    if passes[0].profiles is None:
+        diff, true = _pass_bdpd(passes, grid)
+        per_contact = per_true = None
+        names = ()
+    else:
+        per_contact, per_true = contact_bdpd(passes[0], passes[1], grid=grid)
+        diff, true = per_contact.mean(axis=0), per_true.mean(axis=0)
+        names = tuple(passes[0].profiles.names)
     out = indicators(grid, diff, damage_at=damage_position(s))
     out["bdpd_error"] = float(np.max(np.abs(diff - true)))
     return PairResult(
@@ -587,7 +793,52 @@ def run_pair(
         outputs=out,
         positions=(positions[0], positions[1]),
         contact_lost=lost,
+        contact_bdpd=per_contact,
+        contact_bdpd_true=per_true,
+        contact_names=names,
     )
+
+
+def _pass_bdpd(passes: list, grid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """BDPD and its truth of a quarter-car pair (baseline, monitoring) on ``grid``."""
+    (b, m) = (p.forward for p in passes)
+    diff = bdpd(b.x, passes[0].ap, m.x, passes[1].ap, grid=grid)
+    true = bdpd(b.x, b.bridge_displacement, m.x, m.bridge_displacement, grid=grid)
+    return diff, true
+
+
+def contact_bdpd(
+    baseline: MeasuredPass, monitoring: MeasuredPass, *, grid: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """BDPD of each apparent profile of a multi-axle pair, all at the same bridge
+    positions, and its truth.
+
+    AP c of a pass lies at ``x_first - offsets[c]`` (:class:`MeasuredPass`), so each
+    is shifted by its own offset before the difference (paper Eq. 10, per contact);
+    the truth is the same difference of the weighted bridge displacement under the
+    contact's tyres (``profiles.weights``).
+
+    Returns
+    -------
+    bdpd, bdpd_true : ndarray (C, G)
+        [m] on ``grid`` [m from the bridge start].
+    """
+    pb, pm = baseline.profiles, monitoring.profiles
+    if pb is None or pm is None or not np.array_equal(pb.offsets, pm.offsets):
+        raise ValueError(
+            "contact_bdpd needs two multi-axle passes of the same vehicle (their "
+            "apparent profiles at the same offsets)"
+        )
+    xb, xm = baseline.forward.x[:, 0], monitoring.forward.x[:, 0]
+    wb = baseline.forward.bridge_displacement @ pb.weights.T
+    wm = monitoring.forward.bridge_displacement @ pm.weights.T
+    diffs, trues = [], []
+    for c, off in enumerate(pb.offsets):
+        diffs.append(
+            bdpd(xb - off, baseline.ap[:, c], xm - off, monitoring.ap[:, c], grid=grid)
+        )
+        trues.append(bdpd(xb - off, wb[:, c], xm - off, wm[:, c], grid=grid))
+    return np.array(diffs), np.array(trues)
 
 
 __all__ = [

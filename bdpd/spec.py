@@ -193,6 +193,8 @@ def _split_numbers(text: str, where: str, p: Param) -> list[float]:
 def _mapping(p: Param, value, where: str) -> dict:
     if not isinstance(value, Mapping):
         raise ValueError(f"{where} must be {p.allowed()}, got {value!r}")
+    if not p.fields:  # free-form: checked by whatever reads it (e.g. a vehicle model)
+        return dict(value)
     names = {f.key: f for f in p.fields}
     unknown = [k for k in value if k not in names]
     if unknown:
@@ -268,11 +270,12 @@ def schema_of(p: Param, *, describe: bool = True) -> dict:
     elif p.kind == "choice":
         out["enum"] = list(p.choices)
     elif p.kind == "text":
-        out["type"] = "string"
+        out["type"] = ["string", "null"] if p.nullable else "string"
     elif p.kind == "mapping":
-        out["type"] = "object"
-        out["additionalProperties"] = False
-        out["properties"] = {f.key: schema_of(f) for f in p.fields}
+        out["type"] = ["object", "null"] if p.nullable else "object"
+        if p.fields:
+            out["additionalProperties"] = False
+            out["properties"] = {f.key: schema_of(f) for f in p.fields}
     else:
         kind = "integer" if p.kind == "integer" else "number"
         out["type"] = [kind, "null"] if p.nullable else kind

@@ -134,6 +134,19 @@ def study_outputs(name: str, study: StudyLike) -> list[str]:
     return out
 
 
+def vehicle_files(study: StudyLike, defaults: dict) -> list[str]:
+    """Vehicle files a study reads (``vehicle.file`` of the defaults, of the study
+    and of its levels): inputs of its evaluation jobs, so that editing one reruns them.
+    """
+    study = as_study(study)
+    files = [
+        (section or {}).get("vehicle", {}).get("file")
+        for section in (defaults, study.scenario)
+    ]
+    files += list(getattr(study, "levels", {}).get("vehicle.file", ()))
+    return sorted({f for f in files if f is not None})
+
+
 def chunk_size_of(study: StudyLike, *, default: int) -> int:
     """Rows per evaluation job of a study: its own ``chunk_size``, else ``default``."""
     own = as_study(study).chunk_size

@@ -69,6 +69,11 @@ def study_outputs(name):
     return targets.study_outputs(name, SPECS[name])
 
 
+def vehicle_files(wildcards):
+    """Vehicle files of the study (inputs: editing one reruns its evaluations)."""
+    return targets.vehicle_files(SPECS[wildcards.study], config["defaults"])
+
+
 def chunk_files(wildcards):
     return targets.chunk_files(
         wildcards.study, SPECS[wildcards.study], chunk_size=chunk_size(wildcards.study)

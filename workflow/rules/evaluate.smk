@@ -1,6 +1,7 @@
 rule evaluate:
     input:
         design="results/{study}/design.nc",
+        vehicles=vehicle_files,
     output:
         chunk="results/{study}/chunks/{chunk}.nc",
     log:

@@ -203,6 +203,31 @@ properties:
             type: number
             exclusiveMinimum: 0.0
             default: 1750000.0
+          model:
+            description: 'Vehicle model: quarter_car (the paper''s; the vehicle.* properties
+              above), half_car or articulated_5axle (their shipped defaults, bdpd/vehicle/data;
+              override with vehicle.properties), or the model of vehicle.file.'
+            enum:
+            - quarter_car
+            - half_car
+            - articulated_5axle
+            - linear
+            default: quarter_car
+          file:
+            description: A vehicle file (YAML, the CLI's --vehicle; path relative to the working
+              directory); vehicle.model must name its model.
+            type:
+            - string
+            - 'null'
+            default: null
+          properties:
+            description: 'Inline properties of vehicle.model other than quarter_car, as in
+              a vehicle file (e.g. {axle_mass: [900, 900]}): they replace the model''s defaults
+              key by key.'
+            type:
+            - object
+            - 'null'
+            default: null
           speed:
             description: Vehicle speed (paper 25) [m/s].
             type: number
@@ -360,27 +385,44 @@ properties:
           (paper §7.3), and its initial conditions.
         properties:
           body_mass:
-            description: Multiplier of m_b in the inversion's model (paper §7.3).
+            description: 'Multiplier of m_b in the inversion''s model (paper §7.3; a multi-axle
+              vehicle: of every axle''s, body''s or tyre''s value).'
             type: number
             exclusiveMinimum: 0.0
             default: 1.0
           axle_mass:
-            description: Multiplier of m_s in the inversion's model (paper §7.3).
+            description: 'Multiplier of m_s in the inversion''s model (paper §7.3; a multi-axle
+              vehicle: of every axle''s, body''s or tyre''s value).'
             type: number
             exclusiveMinimum: 0.0
             default: 1.0
           suspension_stiffness:
-            description: Multiplier of k_b in the inversion's model (paper §7.3).
+            description: 'Multiplier of k_b in the inversion''s model (paper §7.3; a multi-axle
+              vehicle: of every axle''s, body''s or tyre''s value).'
             type: number
             exclusiveMinimum: 0.0
             default: 1.0
           suspension_damping:
-            description: Multiplier of c_b in the inversion's model (paper §7.3).
+            description: 'Multiplier of c_b in the inversion''s model (paper §7.3; a multi-axle
+              vehicle: of every axle''s, body''s or tyre''s value).'
             type: number
             exclusiveMinimum: 0.0
             default: 1.0
           tyre_stiffness:
-            description: Multiplier of k_s in the inversion's model (paper §7.3).
+            description: 'Multiplier of k_s in the inversion''s model (paper §7.3; a multi-axle
+              vehicle: of every axle''s, body''s or tyre''s value).'
+            type: number
+            exclusiveMinimum: 0.0
+            default: 1.0
+          body_pitch_inertia:
+            description: 'Multiplier of I_B in the inversion''s model (paper §7.3; a multi-axle
+              vehicle: of every axle''s, body''s or tyre''s value).'
+            type: number
+            exclusiveMinimum: 0.0
+            default: 1.0
+          tyre_damping:
+            description: 'Multiplier of c_t in the inversion''s model (paper §7.3; a multi-axle
+              vehicle: of every axle''s, body''s or tyre''s value).'
             type: number
             exclusiveMinimum: 0.0
             default: 1.0

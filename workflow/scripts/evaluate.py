@@ -1,5 +1,6 @@
 """Evaluate one chunk of design rows (results/{study}/chunks/{chunk}.nc)."""
 
+import hashlib
 import json
 import os
 
@@ -24,6 +25,13 @@ def main(smk) -> None:
         log=log,
     )
     ds.attrs["slurm_job_id"] = job or ""
+    ds.attrs["vehicle_files"] = json.dumps(  # provenance: what the vehicles were
+        {
+            path: hashlib.sha256(open(path, "rb").read()).hexdigest()
+            for path in smk.input.vehicles
+        },
+        sort_keys=True,
+    )
     write_netcdf(ds, smk.output.chunk)
     log(f"wrote {smk.output.chunk}")
 
