@@ -123,6 +123,8 @@ def parse_study(
         return _parse_detection(where, study, common)
     if design == "cartesian":
         spec = _parse_levels(where, study, model)
+        if model == "pair" and check_scenario:
+            _check_level_values(where, spec["levels"], defaults, common["scenario"])
     else:
         spec = _parse_random(where, study, model, design)
     realisations = study.get(
@@ -159,6 +161,25 @@ def _parse_levels(where: str, study: Mapping, model: str) -> dict:
             )
     replicates = _whole(where, "replicates", study.get("replicates", 1))
     return {"levels": dict(levels), "replicates": replicates}
+
+
+def _check_level_values(
+    where: str, levels: Mapping, defaults: Mapping | None, scenario: Mapping
+) -> None:
+    """Each level value in the study's base scenario, resolved on its own: a bad value
+    stops the workflow before any job, naming the level (combinations of values are
+    checked when their rows run)."""
+    base = merge_scenario(defaults or {}, scenario)
+    for path, values in levels.items():
+        section, _, key = path.partition(".")
+        if section not in DEFAULTS:
+            continue
+        for i, value in enumerate(values):
+            trial = merge_scenario(base, {section: {key: value}})
+            try:
+                resolve(trial)
+            except ValueError as err:
+                raise StudyError(f"{where}.levels.{path}[{i}]: {err}") from None
 
 
 def _parse_random(where: str, study: Mapping, model: str, design: str) -> dict:
