@@ -92,6 +92,30 @@ studies:
       damage.depth: [0.0, 0.2]
       damage.bearing_stiffness: [5.0e+9, 2.5e+9]
 
+  vehicles:                         # beyond the paper: quarter car vs half car vs 5-axle truck
+    # each multi-axle pass gives one AP per axle (the tridem: one per group); outputs
+    # are those of the axle-averaged BDPD; 60 dB noise, 20 realisations per cell
+    design: cartesian
+    replicates: 20
+    measurement: {snr_db: 60.0}
+    levels:
+      vehicle.model: [quarter_car, half_car, articulated_5axle]
+      damage.depth: [0.0, 0.2]
+
+  sobol_truck:                      # beyond the paper: which property errors of a 5-axle truck matter
+    design: sobol
+    n_base: 64
+    vehicle: {model: articulated_5axle}
+    factors:
+      inversion.body_mass: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.body_pitch_inertia: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.axle_mass: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.suspension_stiffness: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.suspension_damping: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.tyre_stiffness: {dist: normal, mean: 1.0, sd: 0.1}
+      inversion.tyre_damping: {dist: normal, mean: 1.0, sd: 0.1}
+    outputs: [bdpd_peak, bdpd_at_damage, bdpd_error]
+
   # Paper figures (`snakemake -j2 figures` -> results/paper/figNN.{png,svg,nc}; see
   # docs/reproduction.md). The figure rules (workflow/rules/figures.smk) find their
   # studies by name (study X, else paper_X): Fig. 5/6, 7 and 13 come from beam_damage

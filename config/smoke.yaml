@@ -35,6 +35,10 @@ studies:
     bootstrap: 20
     chunk_size: 40
     measurement: {snr_db: 60.0}
+  smoke_vehicles:
+    design: cartesian
+    levels:
+      vehicle.model: [half_car, articulated_5axle]
   # Small versions of the paper-figure studies (config/config.yaml, "Paper figures"),
   # so that `snakemake figures` runs every figure rule: few depths and replicates, a
   # coarse plate (10 x 4 elements), the short approach of the defaults above. The
