@@ -50,7 +50,7 @@ def test_runtime_grows_with_rows_and_span():
         for n in (1, 10, 100, 1000, 10_000)
     ]
     assert times == sorted(times) and times[-1] > times[0]
-    short, long = cartesian([10.0]), cartesian([10.0, 40.0])
+    short, long = cartesian([10.0]), cartesian([10.0, 30.0])
     cs, cl = (resources.evaluation_cost(s, DEFAULTS) for s in (short, long))
     assert cl.per_row_s > cs.per_row_s and cl.mem_mb > cs.mem_mb
     assert resources.evaluate_runtime(

@@ -135,7 +135,9 @@ def _scaled_truck(truck: ArticulatedTruck, f: Mapping[str, float]) -> Articulate
         )
         for s in truck.suspensions
     )
-    axles = tuple(replace(a, mass=a.mass * f.get("axle_mass", 1.0)) for a in truck.axles)
+    axles = tuple(
+        replace(a, mass=a.mass * f.get("axle_mass", 1.0)) for a in truck.axles
+    )
     return replace(
         truck,
         tractor=body(truck.tractor),
