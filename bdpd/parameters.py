@@ -44,7 +44,7 @@ from bdpd.plate import ELEMENTS_Y, POISSON, TRACK_FRACTION
 from bdpd.road import COHERENCE_MODELS, ISO_CLASSES, LANE_WIDTH, ROAD_CLASS, SPACING
 from bdpd.spec import Param, check, jsonable, schema_of
 from bdpd.vbi import APPROACH, DT, SOLVERS, SPEED, TOLERANCE
-from bdpd.vehicle import MODELS, PROPERTY_NAMES, QuarterCar
+from bdpd.vehicle import MODELS, QuarterCar
 
 VEHICLE_MODELS = tuple(m for m in MODELS if m != "linear") + ("linear",)
 """Values of ``vehicle.model`` (``linear``: a user-defined vehicle, by vehicle.file)."""

@@ -21,9 +21,9 @@ import copy
 import functools
 import json
 import math
-from pathlib import Path
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -268,9 +268,9 @@ def _built_vehicle(model: str, file: str | None, stamp: tuple, props: str, qc: s
                 f"{model}: set vehicle.model: {found}"
             )
         return vehicle
-    from bdpd.vehicle.files import _yaml_loader
-
     import yaml
+
+    from bdpd.vehicle.files import _yaml_loader
 
     d = yaml.load(vehicle_file(model).read_text(), Loader=_yaml_loader())  # noqa: S506
     d.update(json.loads(props) if props else {})
