@@ -38,7 +38,7 @@ studies:
   smoke_vehicles:
     design: cartesian
     levels:
-      vehicle.model: [half_car, articulated_5axle]
+      vehicle.model: [quarter_car, half_car, articulated_5axle]
   # Small versions of the paper-figure studies (config/config.yaml, "Paper figures"),
   # so that `snakemake figures` runs every figure rule: few depths and replicates, a
   # coarse plate (10 x 4 elements), the short approach of the defaults above. The

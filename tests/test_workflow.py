@@ -70,6 +70,18 @@ def test_run_builds_every_output(workflow_run):
     assert "8/8 rows done" in log and "rows/s" in log
 
 
+def test_no_row_of_the_smoke_run_failed(smoke_run):
+    """Rows that raise are recorded (NaN, ``failed``, ``error``) rather than stopping a
+    study: in the smoke config none may (e.g. the multi-axle rows of smoke_vehicles on
+    the study's carpet, which must cover their wheelbase)."""
+    files = sorted((smoke_run / "results").glob("*/samples.nc"))
+    assert any(f.parent.name == "smoke_vehicles" for f in files)
+    for f in files:
+        with xr.open_dataset(f) as ds:
+            errors = sorted({str(e) for e in ds.error.values if str(e)})
+            assert int(ds.failed.sum()) == 0, f"{f.parent.name}: {errors[:3]}"
+
+
 def test_results_independent_of_jobs_and_chunking(workflow_run, chunked_run):
     # chunked_run: -j1 and chunks of 5 rows; workflow_run: -j2, chunks of 8 (and
     # possibly the other studies of config/smoke.yaml beside these)

@@ -19,7 +19,7 @@ import xarray as xr
 
 from bdpd import __version__, parameters
 from bdpd.road import Carpet
-from bdpd.scenario import GRID_POINTS, ModelCache, resolve, run_pair
+from bdpd.scenario import GRID_POINTS, ModelCache, resolve, run_pair, wheelbase
 from bdpd.scenario import scenario_carpet as _scenario_carpet
 from bdpd.study.cf import cf, output_units
 from bdpd.study.parse import as_study, study_scenario
@@ -293,6 +293,19 @@ def carpet_scenario(base: dict, study: StudyLike, design: xr.Dataset) -> dict:
         bridge = s.setdefault("bridge", {})
         span = bridge.get("span", parameters.default("bridge.span"))
         bridge["supports"] = max(layouts, key=lambda v: span if v is None else v[-1])
+    vehicle_paths = [p for p in ("vehicle.model", "vehicle.file") if p in design]
+    if vehicle_paths:  # the longest wheelbase of the design's vehicles
+        rows = {
+            tuple(str(design[p].values[i]) for p in vehicle_paths)
+            for i in range(design.sizes[design[vehicle_paths[0]].dims[0]])
+        }
+        trials = []
+        for row in sorted(rows):
+            trial = {k: dict(v) for k, v in s.items()}
+            for p, value in zip(vehicle_paths, row, strict=True):
+                trial.setdefault("vehicle", {})[p.split(".")[1]] = value
+            trials.append((wheelbase(resolve(trial)), trial))
+        s = max(trials, key=lambda t: t[0])[1]
     return s
 
 
