@@ -29,7 +29,7 @@ import numpy as np
 import scipy.signal
 
 from bdpd import _checks
-from bdpd.newmark import LTIIntegrator
+from bdpd.newmark import LTIIntegrator, integrator
 from bdpd.vehicle import QuarterCar
 from bdpd.vehicle.linear import as_linear
 
@@ -122,7 +122,7 @@ def apparent_profile(
 
     # suspension stroke: 1-DOF oscillator, mu d'' + c_b d' + k_b d = -(m_b/m_t) f
     mu = mb * ms / mt
-    stroke = LTIIntegrator(
+    stroke = integrator(
         np.array([[mu]]),
         np.array([[vehicle.suspension_damping]]),
         np.array([[vehicle.suspension_stiffness]]),

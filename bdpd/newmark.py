@@ -16,6 +16,8 @@ The accelerations satisfy the equation of motion at every step (``a[k] = M^-1 (f
 C v[k] - K u[k])``), as in the Newmark scheme started from a consistent state.
 """
 
+import functools
+
 import numpy as np
 import scipy.signal
 
@@ -133,6 +135,25 @@ class LTIIntegrator:
         u, v = s[:, :n], s[:, n:]
         a = (f - v @ self.c.T - u @ self.k.T) @ self.minv.T
         return u, v, a
+
+
+def integrator(m: np.ndarray, c: np.ndarray, k: np.ndarray, dt: float) -> LTIIntegrator:
+    """The :class:`LTIIntegrator` of ``(m, c, k, dt)``, shared between calls.
+
+    Building one (an eigen-decomposition of the step matrix) costs more than a whole
+    response; passes and inversions of the same vehicle reuse it. The integrator is
+    never modified after construction, so sharing it changes no result.
+    """
+    m, c, k = (np.ascontiguousarray(a, dtype=float) for a in (m, c, k))
+    return _integrator(m.shape, m.tobytes(), c.tobytes(), k.tobytes(), float(dt))
+
+
+@functools.lru_cache(maxsize=256)
+def _integrator(shape, m: bytes, c: bytes, k: bytes, dt: float) -> LTIIntegrator:
+    def arr(b):
+        return np.frombuffer(b, dtype=float).reshape(shape).copy()
+
+    return LTIIntegrator(arr(m), arr(c), arr(k), dt)
 
 
 def _conjugate_partners(lam: np.ndarray) -> list[int | None]:

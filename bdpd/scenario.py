@@ -17,9 +17,9 @@ noise, in that order. A study that wants common random numbers (one road for eve
 sample) passes its own ``carpet``.
 """
 
-import copy
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -27,11 +27,14 @@ import numpy as np
 from bdpd import parameters
 from bdpd.beam import table2_section
 from bdpd.difference import INDICATORS, bdpd, indicators
+from bdpd.inversion import apparent_profile
 from bdpd.measurement import MeasuredPass, measure_pass
-from bdpd.modal import modal_bridge
+from bdpd.noise import add_channel_noise
+from bdpd.modal import ModalBridge, modal_bridge
 from bdpd.road import Carpet, SmoothProfile, iso8608_carpet
 from bdpd.simulation import beam_damage
 from bdpd.vbi import Crossing, crossing, simulate_pass
+from bdpd.vbi.batch import ModalPath, modal_path, simulate_batch, static_flexibility
 from bdpd.vbi.kinematics import pass_kinematics
 from bdpd.vehicle import PROPERTY_NAMES, QuarterCar
 
@@ -55,7 +58,7 @@ def resolve(scenario: Mapping | None = None) -> dict:
     ValueError
         Naming the dotted key (e.g. ``damage.depth``) and the allowed values.
     """
-    out = copy.deepcopy(DEFAULTS)
+    out = {section: dict(values) for section, values in DEFAULTS.items()}  # scalars
     for section, values in (scenario or {}).items():
         if section not in DEFAULTS:
             raise ValueError(
@@ -203,6 +206,8 @@ class ModelCache:
     max_size: int = 8
     _store: dict = field(default_factory=dict)
     _passes: dict = field(default_factory=dict)
+    _bridges: dict = field(default_factory=dict)
+    _paths: dict = field(default_factory=dict)
 
     def forward(
         self, s: Mapping, *, damaged: bool, y: float, carpet, vehicle: QuarterCar
@@ -218,7 +223,7 @@ class ModelCache:
             _crossing_key(s, damaged=damaged, track=y if plate else None),
             y,
             carpet,  # the object itself: held by the key, so never confused with another
-            tuple(sorted(vehicle.describe().items())),
+            _vehicle_key(vehicle),
             s["solver"]["method"],
             s["solver"]["tol"],
         )
@@ -239,6 +244,46 @@ class ModelCache:
             self._passes.pop(next(iter(self._passes)))
         return res
 
+    def path(self, s: Mapping, *, damaged: bool, y: float) -> ModalPath:
+        """The wheel path of the batched kernel at transverse position ``y``, cached.
+
+        The bridge (FE model, modes, static flexibility) is built once per bridge and
+        damage; a plate's path at a new ``y`` only samples its modes along the track.
+        """
+        plate = s["bridge"]["model"] == "plate"
+        key = _crossing_key(s, damaged=damaged, track=y if plate else None)
+        if key in self._paths:
+            value = self._paths.pop(key)
+        else:
+            bridge, flex = self.bridge(s, damaged=damaged)
+            value = modal_path(
+                bridge,
+                speed=s["vehicle"]["speed"],
+                approach=s["road"]["approach"],
+                dt=s["measurement"]["dt"],
+                track=y if plate else None,
+                acceleration=s["vehicle"]["acceleration"],
+                exit=s["road"]["exit"],
+                flexibility=flex,
+            )
+        self._paths[key] = value
+        while len(self._paths) > 16 * self.max_size:
+            self._paths.pop(next(iter(self._paths)))
+        return value
+
+    def bridge(self, s: Mapping, *, damaged: bool):
+        """(ModalBridge, its static flexibility or None) of the scenario, cached."""
+        key = _crossing_key(s, damaged=damaged, track=None)
+        if key in self._bridges:
+            value = self._bridges.pop(key)
+        else:
+            bridge = build_bridge(s, damaged=damaged)
+            value = (bridge, static_flexibility(bridge))
+        self._bridges[key] = value
+        while len(self._bridges) > self.max_size:
+            self._bridges.pop(next(iter(self._bridges)))
+        return value
+
     def crossing(self, s: Mapping, *, damaged: bool, track: float | None) -> Crossing:
         key = _crossing_key(s, damaged=damaged, track=track)
         if key in self._store:
@@ -249,6 +294,17 @@ class ModelCache:
         while len(self._store) > self.max_size:
             self._store.pop(next(iter(self._store)))
         return value
+
+
+def _vehicle_key(vehicle) -> tuple:
+    """Hashable key of a vehicle's properties (a quarter car's fields without the
+    deep copy of ``describe``)."""
+    if type(vehicle) is QuarterCar:
+        return tuple((f, getattr(vehicle, f)) for f in QUARTER_CAR_FIELDS)
+    return tuple(sorted(vehicle.describe().items()))
+
+
+QUARTER_CAR_FIELDS = tuple(f.name for f in dataclasses.fields(QuarterCar))
 
 
 CROSSING_KEYS = (
@@ -348,8 +404,8 @@ def is_damaged(s: Mapping) -> bool:
     return s["damage"]["depth"] > 0 or s["damage"]["bearing"] is not None
 
 
-def build_crossing(s: Mapping, *, damaged: bool, track: float | None) -> Crossing:
-    """Healthy or damaged bridge of the scenario, prepared for its passes."""
+def build_bridge(s: Mapping, *, damaged: bool) -> ModalBridge:
+    """Healthy or damaged bridge of the scenario in modal coordinates."""
     b, d = s["bridge"], s["damage"]
     depth = d["depth"] if damaged else 0.0
     if b["model"] == "beam":
@@ -401,9 +457,13 @@ def build_crossing(s: Mapping, *, damaged: bool, track: float | None) -> Crossin
             damage=damage,
             **_material(s),
         )
-    bridge = modal_bridge(fe, damping_ratio=b["damping_ratio"], modes=b["modes"])
+    return modal_bridge(fe, damping_ratio=b["damping_ratio"], modes=b["modes"])
+
+
+def build_crossing(s: Mapping, *, damaged: bool, track: float | None) -> Crossing:
+    """Healthy or damaged bridge of the scenario, prepared for its passes."""
     return crossing(
-        bridge,
+        build_bridge(s, damaged=damaged),
         speed=s["vehicle"]["speed"],
         approach=s["road"]["approach"],
         dt=s["measurement"]["dt"],
@@ -590,6 +650,153 @@ def run_pair(
     )
 
 
+def batchable(s: Mapping) -> bool:
+    """Whether :func:`run_pairs` batches the passes of scenario ``s`` (the coupled
+    solver and a quarter car); other scenarios run :func:`run_pair`."""
+    return s["solver"]["method"] == "coupled"
+
+
+def run_pairs(
+    scenarios: Sequence[Mapping],
+    *,
+    seeds: Sequence,
+    carpet: Carpet | None = None,
+    cache: ModelCache | None = None,
+    resolved: bool = False,
+    errors: tuple[type[BaseException], ...] = (),
+) -> list:
+    """:func:`run_pair` of many scenarios, their forward passes run as one batch.
+
+    Three stages, each over every pass: the wheel paths (:meth:`ModelCache.path`) and
+    road tracks; the forward passes, grouped by their kinematics and run by the
+    batched coupled solver (:func:`bdpd.vbi.batch.simulate_batch`); then per pass the
+    sensor noise and the inversion (:func:`bdpd.measurement.measure_pass`'s steps,
+    same seeds), and per pair the BDPD. A pair's result does not depend on the other
+    scenarios of the call, bit for bit, and equals :func:`run_pair` to round-off
+    (which runs the influence-matrix solver of :func:`bdpd.vbi.simulate_pass`).
+
+    Parameters
+    ----------
+    scenarios : sequence of mapping
+        Scenarios as for :func:`run_pair` (validated unless ``resolved``).
+    seeds : sequence
+        One seed per scenario (int or SeedSequence).
+    carpet, cache, resolved
+        As for :func:`run_pair`.
+    errors : tuple of exception types
+        A pair raising one of these gets the exception in its place in the result;
+        any other exception propagates.
+
+    Returns
+    -------
+    list of PairResult (or exception)
+        In the order of ``scenarios``.
+    """
+    cache = ModelCache() if cache is None else cache
+    if len(seeds) != len(scenarios):
+        raise ValueError("run_pairs needs one seed per scenario")
+    results: list = [None] * len(scenarios)
+    rows = []  # (index, scenario, inversion model, [(path, noise seed, y)] x 2)
+    passes = []  # (path, true vehicle, road elevation)
+    for i, (scenario, seed) in enumerate(zip(scenarios, seeds, strict=True)):
+        try:
+            s = scenario if resolved else resolve(scenario)
+            if not batchable(s):
+                results[i] = run_pair(
+                    s, seed=seed, carpet=carpet, cache=cache, resolved=True
+                )
+                continue
+            road_seed, noise_b, noise_m = _pair_seed(seed).spawn(3)
+            c = scenario_carpet(s, seed=road_seed) if carpet is None else carpet
+            vehicle, model = vehicles(s)
+            mine = []
+            for which, damaged, noise_seed in (
+                ("baseline", False, noise_b),
+                ("monitoring", True, noise_m),
+            ):
+                y = wheel_position(s, which)
+                if c is not None and not c.y[0] <= y <= c.y[-1]:
+                    raise ValueError(
+                        f"wander.{which}: the wheel at y = {y:g} m is off the given "
+                        f"carpet [{c.y[0]:g}, {c.y[-1]:g}] m"
+                    )
+                path = cache.path(s, damaged=damaged, y=y)
+                road = (
+                    np.zeros(path.steps) if c is None else c.track(y).elevation(path.x)
+                )
+                mine.append((len(passes), noise_seed, y))
+                passes.append((path, vehicle, road))
+            rows.append((i, s, model, mine))
+        except errors as err:
+            results[i] = err
+    forward = _forward_batches(passes)
+    for i, s, model, mine in rows:
+        try:
+            results[i] = _pair_result(
+                s, model, [(forward[k], ns, y) for k, ns, y in mine]
+            )
+        except errors as err:
+            results[i] = err
+    return results
+
+
+def _forward_batches(passes: list) -> list:
+    """Forward passes (BatchPasses, row) of ``(path, vehicle, road)``, batched by the
+    paths' kinematics."""
+    groups: dict[tuple, list[int]] = {}
+    for k, (path, _, _) in enumerate(passes):
+        groups.setdefault(path.shape_key, []).append(k)
+    out: list = [None] * len(passes)
+    for members in groups.values():
+        batch = simulate_batch(
+            [passes[k][0] for k in members],
+            [passes[k][1] for k in members],
+            np.stack([passes[k][2] for k in members]),
+        )
+        for row, k in enumerate(members):
+            out[k] = (batch, row)
+    return out
+
+
+def _pair_result(s: Mapping, model: QuarterCar, two: list) -> PairResult:
+    """Noise, inversion and BDPD of a pair's two forward passes (the post-processing
+    of :func:`run_pair`, stage by stage)."""
+    grid = np.linspace(0.0, bridge_length(s), GRID_POINTS)
+    aps, truths, lost = [], [], False
+    for (batch, row), noise_seed, _ in two:
+        forces = batch.contact_force[row]
+        if not np.all(np.isfinite(batch.states[:, row])):
+            raise ArithmeticError("the forward pass is not finite")
+        acc = add_channel_noise(
+            np.stack([batch.body_acceleration[row], batch.axle_acceleration[row]]),
+            snr_db=s["measurement"]["snr_db"],
+            seed=noise_seed,
+        )
+        ap = apparent_profile(
+            acc[0],
+            acc[1],
+            vehicle=model,
+            dt=s["measurement"]["dt"],
+            initial_conditions=s["inversion"]["initial_conditions"],
+            true_state=batch.initial_state(row),
+        )
+        aps.append((batch.x, ap))
+        truths.append((batch.x, batch.bridge_displacement[row]))
+        lost = lost or bool(np.any(forces > 0))
+    diff = bdpd(*aps[0], *aps[1], grid=grid)
+    true = bdpd(*truths[0], *truths[1], grid=grid)
+    out = indicators(grid, diff, damage_at=damage_position(s))
+    out["bdpd_error"] = float(np.max(np.abs(diff - true)))
+    return PairResult(
+        x=grid,
+        bdpd=diff,
+        bdpd_true=true,
+        outputs=out,
+        positions=(two[0][2], two[1][2]),
+        contact_lost=lost,
+    )
+
+
 __all__ = [
     "DEFAULTS",
     "OUTPUTS",
@@ -597,6 +804,7 @@ __all__ = [
     "PairResult",
     "resolve",
     "run_pair",
+    "run_pairs",
     "scenario_pass",
     "vehicles",
 ]

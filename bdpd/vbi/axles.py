@@ -52,7 +52,7 @@ import scipy.sparse
 
 from bdpd import _checks
 from bdpd.modal import ModalBridge
-from bdpd.newmark import LTIIntegrator
+from bdpd.newmark import integrator
 from bdpd.vbi import path
 from bdpd.vbi.axle_solvers import (
     _contact_force,
@@ -394,7 +394,7 @@ def rigid_road_pass(
     r = road.elevation(x.ravel()).reshape(x.shape)
     rd = path.road_rate(road, x, speed)
     m, c, k = lin.full_matrices()
-    integ = LTIIntegrator(m, c, k, dt)
+    integ = integrator(m, c, k, dt)
     u, v, a = integ.response(
         _tyre_load(lin, r, rd),
         np.linalg.solve(k, lin.tyre_map.T @ (lin.tyre_stiffness * r[0])),
@@ -466,7 +466,7 @@ def simulate_axles(
         path.road_rate(road, x, cross.velocity[:, None]) if damped else np.zeros_like(r)
     )
     m, c, k = lin.full_matrices()
-    integ = LTIIntegrator(m, c, k, cross.dt)
+    integ = integrator(m, c, k, cross.dt)
     u0 = np.linalg.solve(k, lin.tyre_map.T @ (lin.tyre_stiffness * r[0]))
     v0 = np.zeros(lin.dofs)
     if solver == "coupled":

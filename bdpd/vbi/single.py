@@ -43,7 +43,7 @@ import numpy as np
 
 from bdpd import _checks
 from bdpd.modal import ModalBridge
-from bdpd.newmark import LTIIntegrator, modal_impulse_response
+from bdpd.newmark import integrator, modal_impulse_response
 from bdpd.road import RoadProfile as Profile
 from bdpd.vbi.kinematics import SpeedProfile, check_motion, pass_kinematics
 from bdpd.vehicle import QuarterCar
@@ -230,29 +230,9 @@ def crossing(
     probe = (
         0.5 * length if probe is None else _checks.in_range("probe", probe, 0, length)
     )
-    t, x, velocity = pass_kinematics(
-        length,
-        speed=speed,
-        approach=approach,
-        dt=dt,
-        acceleration=acceleration,
-        exit=exit,
-        speed_profile=profile,
+    t, x, velocity, first, nb = _kinematics(
+        length, speed, approach, dt, acceleration, exit, profile
     )
-    if t.size < 3:
-        raise ValueError("dt is too large: fewer than 3 samples on the pass")
-    tol = 1e-9 * length
-    first = int(np.argmax(x >= -tol))
-    # with no run-out the record ends on the bridge: every sample from ``first`` on
-    nb = (
-        x.size - first
-        if exit == 0
-        else int(np.count_nonzero(x[first:] <= length + tol))
-    )
-    if nb < 2:
-        raise ValueError(
-            "dt is too large for the bridge: fewer than 2 samples on the span"
-        )
     on = slice(first, first + nb)
     n_wheel = bridge.fe.interpolation(x[on], track)  # (nb, dof), sparse
     n_probe = bridge.fe.interpolation(np.array([probe]), track)
@@ -288,6 +268,61 @@ def crossing(
         exit=exit,
         speed_profile=profile,
     )
+
+
+def _kinematics(length, speed, approach, dt, acceleration, exit, profile):
+    """Times, positions, speeds, first sample on the bridge and samples on it."""
+    t, x, velocity = pass_kinematics(
+        length,
+        speed=speed,
+        approach=approach,
+        dt=dt,
+        acceleration=acceleration,
+        exit=exit,
+        speed_profile=profile,
+    )
+    if t.size < 3:
+        raise ValueError("dt is too large: fewer than 3 samples on the pass")
+    tol = 1e-9 * length
+    first = int(np.argmax(x >= -tol))
+    # with no run-out the record ends on the bridge: every sample from ``first`` on
+    nb = (
+        x.size - first
+        if exit == 0
+        else int(np.count_nonzero(x[first:] <= length + tol))
+    )
+    if nb < 2:
+        raise ValueError(
+            "dt is too large for the bridge: fewer than 2 samples on the span"
+        )
+    return t, x, velocity, first, nb
+
+
+def crossing_kinematics(
+    bridge: ModalBridge,
+    *,
+    speed: float | None = None,
+    approach: float = APPROACH,
+    dt: float = DT,
+    acceleration: float = 0.0,
+    exit: float = 0.0,
+    speed_profile: SpeedProfile | tuple | None = None,
+) -> tuple[np.ndarray, np.ndarray, int, int]:
+    """Sample times [s], wheel positions [m], first sample on the bridge and samples on
+    it of the pass that :func:`crossing` prepares (same keywords, same arithmetic)."""
+    speed, acceleration, exit, profile = check_motion(
+        speed,
+        default_speed=SPEED,
+        acceleration=acceleration,
+        exit=exit,
+        speed_profile=speed_profile,
+    )
+    approach = _checks.non_negative("approach", approach)
+    dt = _checks.positive("dt", dt)
+    t, x, _, first, nb = _kinematics(
+        bridge.length, speed, approach, dt, acceleration, exit, profile
+    )
+    return t, x, first, nb
 
 
 def run_out_influence(
@@ -439,7 +474,7 @@ def simulate_pass(
         raise ValueError("road.elevation(x) must return one value per position")
     m, c, k = vehicle.matrices()
     ks, weight, dt = vehicle.tyre_stiffness, vehicle.weight, cross.dt
-    integ = LTIIntegrator(m, c, k, dt)
+    integ = integrator(m, c, k, dt)
     u0 = np.array([r[0], r[0]])  # static equilibrium on the road
     v0 = np.zeros(2)
     kb = cross.first_on_bridge
