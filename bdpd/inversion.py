@@ -29,7 +29,7 @@ import numpy as np
 import scipy.signal
 
 from bdpd import _checks
-from bdpd.newmark import LTIIntegrator, integrator
+from bdpd.newmark import LTIIntegrator
 from bdpd.vehicle import QuarterCar
 from bdpd.vehicle.linear import as_linear
 
@@ -122,17 +122,64 @@ def apparent_profile(
 
     # suspension stroke: 1-DOF oscillator, mu d'' + c_b d' + k_b d = -(m_b/m_t) f
     mu = mb * ms / mt
-    stroke = integrator(
-        np.array([[mu]]),
-        np.array([[vehicle.suspension_damping]]),
-        np.array([[vehicle.suspension_stiffness]]),
-        dt,
+    d = oscillator_response(
+        -(mb / mt) * f,
+        mass=mu,
+        damping=vehicle.suspension_damping,
+        stiffness=vehicle.suspension_stiffness,
+        dt=dt,
+        u0=ub0 - us0,
+        v0=vb0 - vs0,
     )
-    d, _, _ = stroke.response(
-        (-(mb / mt) * f)[:, None], np.array([ub0 - us0]), np.array([vb0 - vs0])
-    )
-    axle = z - (mb / mt) * d[:, 0]
+    axle = z - (mb / mt) * d
     return axle + f / vehicle.tyre_stiffness
+
+
+def oscillator_response(
+    force: np.ndarray,
+    *,
+    mass: float,
+    damping: float,
+    stiffness: float,
+    dt: float,
+    u0: float,
+    v0: float,
+) -> np.ndarray:
+    """Newmark (average acceleration) displacement of a 1-DOF oscillator [m].
+
+    ``m u'' + c u' + k u = force`` from ``u0``, ``v0``: after the first step, the
+    scheme (the trapezoidal rule) is the three-term recurrence
+
+        (m + c dt/2 + k dt^2/4) u[n+1] - (2 m - k dt^2/2) u[n]
+            + (m - c dt/2 + k dt^2/4) u[n-1] = dt^2/4 (f[n+1] + 2 f[n] + f[n-1]),
+
+    run by :func:`scipy.signal.lfilter`: no eigen-decomposition, so a new vehicle
+    model (a truck error per pass) costs a filter, not a set-up.
+    """
+    n = force.size
+    u = np.empty(n)
+    u[0] = u0
+    if n == 1:
+        return u
+    a0 = (force[0] - damping * v0 - stiffness * u0) / mass
+    s_eff = mass + 0.5 * dt * damping + 0.25 * dt**2 * stiffness
+    a1 = (
+        force[1]
+        - stiffness * (u0 + dt * v0 + 0.25 * dt**2 * a0)
+        - damping * (v0 + 0.5 * dt * a0)
+    ) / s_eff
+    u[1] = u0 + dt * v0 + 0.25 * dt**2 * (a0 + a1)
+    if n == 2:
+        return u
+    den = [
+        s_eff,
+        -(2.0 * mass - 0.5 * dt**2 * stiffness),
+        mass - 0.5 * dt * damping + 0.25 * dt**2 * stiffness,
+    ]
+    num = [0.25 * dt**2, 0.5 * dt**2, 0.25 * dt**2]
+    zi = scipy.signal.lfiltic(num, den, y=[u[1], u[0]], x=[force[1], force[0]])
+    u[2:], _ = scipy.signal.lfilter(num, den, force[2:], zi=zi)
+    return u
 
 
 # -- several axles: any linear vehicle ----------------------------------------------

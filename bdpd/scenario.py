@@ -17,9 +17,9 @@ noise, in that order. A study that wants common random numbers (one road for eve
 sample) passes its own ``carpet``.
 """
 
+import dataclasses
 import math
 from collections.abc import Mapping, Sequence
-import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -29,8 +29,8 @@ from bdpd.beam import table2_section
 from bdpd.difference import INDICATORS, bdpd, indicators
 from bdpd.inversion import apparent_profile
 from bdpd.measurement import MeasuredPass, measure_pass
-from bdpd.noise import add_channel_noise
 from bdpd.modal import ModalBridge, modal_bridge
+from bdpd.noise import add_channel_noise
 from bdpd.road import Carpet, SmoothProfile, iso8608_carpet
 from bdpd.simulation import beam_damage
 from bdpd.vbi import Crossing, crossing, simulate_pass
@@ -82,6 +82,59 @@ def _validate(s: dict) -> None:
         s[p.section][p.key] = parameters.check(p, s[p.section][p.key])
     _validate_supports(s)
     _validate_motion(s)
+    _validate_wheels(s)
+
+
+SUPPORT_RULE_KEYS = (
+    "bridge.",
+    "damage.span",
+    "damage.bearing",
+    "damage.bearing_stiffness",
+    "damage.bearing_rotational_stiffness",
+)
+"""Keys (a trailing ``.``: a section) read by :func:`_validate_supports`."""
+MOTION_RULE_KEYS = (
+    "bridge.",
+    "vehicle.speed",
+    "vehicle.acceleration",
+    "measurement.dt",
+    "road.approach",
+    "road.exit",
+)
+"""Keys read by :func:`_validate_motion`."""
+
+
+def resolve_changes(base: Mapping, changes: Mapping) -> dict:
+    """:func:`resolve` of a resolved scenario ``base`` with the dotted keys of
+    ``changes`` set (e.g. a design row's factor values).
+
+    The same result and the same errors as resolving the merged scenario, at a
+    fraction of the cost: only the changed keys are checked by their spec, and the
+    cross-field rules that read one of them (:data:`SUPPORT_RULE_KEYS`,
+    :data:`MOTION_RULE_KEYS`; the wheel positions always) run again.
+    """
+    s = {section: dict(values) for section, values in base.items()}
+    for path, value in changes.items():
+        p = parameters.param(path)
+        s[p.section][p.key] = parameters.check(p, value)
+
+    def touched(keys: tuple[str, ...]) -> bool:
+        return any(
+            path.startswith(k) if k.endswith(".") else path == k
+            for path in changes
+            for k in keys
+        )
+
+    if touched(SUPPORT_RULE_KEYS):
+        _validate_supports(s)
+    if touched(MOTION_RULE_KEYS):
+        _validate_motion(s)
+    _validate_wheels(s)
+    return s
+
+
+def _validate_wheels(s: dict) -> None:
+    """Both passes' wheels on the deck (plate) and on the carpet, naming the key."""
     width = deck_width(s)
     for which in ("baseline", "monitoring"):
         y = wheel_position(s, which)
@@ -607,8 +660,29 @@ def run_pair(
         Reuse bridge crossings across calls.
     resolved : bool
         Skip :func:`resolve` (the caller already validated the scenario).
+
+    Notes
+    -----
+    With the coupled solver (the default) the pair runs as a batch of one through
+    :func:`run_pairs` (the modal recurrence of :mod:`bdpd.vbi.batch`); the iterative
+    solver runs :func:`scenario_pass` (:func:`bdpd.vbi.simulate_pass`) per pass.
     """
     s = scenario if resolved else resolve(scenario)
+    cache = ModelCache() if cache is None else cache
+    if batchable(s):  # one code path: the batched kernel with a batch of one
+        (result,) = run_pairs(
+            [s], seeds=[seed], carpet=carpet, cache=cache, resolved=True
+        )
+        return result
+    return pair_by_passes(s, seed=seed, carpet=carpet, cache=cache)
+
+
+def pair_by_passes(
+    s: Mapping, *, seed, carpet: Carpet | None = None, cache: ModelCache | None = None
+) -> PairResult:
+    """:func:`run_pair` of a resolved scenario pass by pass (:func:`scenario_pass`,
+    :func:`bdpd.vbi.simulate_pass` on the crossing's influence matrix): the path of
+    the iterative solver, and the reference the batched kernel is tested against."""
     cache = ModelCache() if cache is None else cache
     road_seed, noise_b, noise_m = _pair_seed(seed).spawn(3)
     if carpet is None:
@@ -701,14 +775,12 @@ def run_pairs(
     for i, (scenario, seed) in enumerate(zip(scenarios, seeds, strict=True)):
         try:
             s = scenario if resolved else resolve(scenario)
-            if not batchable(s):
-                results[i] = run_pair(
-                    s, seed=seed, carpet=carpet, cache=cache, resolved=True
-                )
+            vehicle, model = vehicles(s)
+            if not (batchable(s) and type(vehicle) is QuarterCar):
+                results[i] = pair_by_passes(s, seed=seed, carpet=carpet, cache=cache)
                 continue
             road_seed, noise_b, noise_m = _pair_seed(seed).spawn(3)
             c = scenario_carpet(s, seed=road_seed) if carpet is None else carpet
-            vehicle, model = vehicles(s)
             mine = []
             for which, damaged, noise_seed in (
                 ("baseline", False, noise_b),
@@ -764,7 +836,7 @@ def _pair_result(s: Mapping, model: QuarterCar, two: list) -> PairResult:
     grid = np.linspace(0.0, bridge_length(s), GRID_POINTS)
     aps, truths, lost = [], [], False
     for (batch, row), noise_seed, _ in two:
-        forces = batch.contact_force[row]
+        forces = batch.contact_force(row)
         if not np.all(np.isfinite(batch.states[:, row])):
             raise ArithmeticError("the forward pass is not finite")
         acc = add_channel_noise(
@@ -803,6 +875,8 @@ __all__ = [
     "ModelCache",
     "PairResult",
     "resolve",
+    "resolve_changes",
+    "pair_by_passes",
     "run_pair",
     "run_pairs",
     "scenario_pass",

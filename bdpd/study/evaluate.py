@@ -19,7 +19,14 @@ import xarray as xr
 
 from bdpd import __version__, parameters
 from bdpd.road import Carpet
-from bdpd.scenario import GRID_POINTS, ModelCache, resolve, run_pair
+from bdpd.scenario import (
+    GRID_POINTS,
+    ModelCache,
+    resolve,
+    resolve_changes,
+    run_pair,
+    run_pairs,
+)
 from bdpd.scenario import scenario_carpet as _scenario_carpet
 from bdpd.study.cf import cf, output_units
 from bdpd.study.parse import as_study, study_scenario
@@ -83,19 +90,51 @@ def run_rows(
     errors = [""] * n
     t0 = last = time.perf_counter()
     log(f"{title} {rows.start}..{rows.stop - 1} ({n} rows)")
-    for i, row in enumerate(rows):
-        try:
-            for k, v in evaluate(row).items():
+    many = getattr(evaluate, "many", None)
+    done = 0
+    for block in _blocks(rows, BLOCK if many is not None else 1):
+        if many is not None:
+            outcomes = many(block)
+        else:
+            try:
+                outcomes = [evaluate(block[0])]
+            except ROW_ERRORS as err:
+                outcomes = [err]
+        for row, outcome in zip(block, outcomes, strict=True):
+            i = row - rows.start
+            if isinstance(outcome, BaseException):
+                failed[i] = 1
+                errors[i] = f"{type(outcome).__name__}: {outcome}"
+                log(f"row {row} failed: {errors[i]}")
+                continue
+            for k, v in outcome.items():
                 values[k][i] = v
-        except ROW_ERRORS as err:
-            failed[i] = 1
-            errors[i] = f"{type(err).__name__}: {err}"
-            log(f"row {row} failed: {errors[i]}")
+        done += len(block)
         now = time.perf_counter()
-        if now - last >= every or i == n - 1:
-            log(f"{i + 1}/{n} rows done, {(i + 1) / (now - t0):.1f} rows/s")
+        if now - last >= every or done == n:
+            log(f"{done}/{n} rows done, {done / (now - t0):.1f} rows/s")
             last = now
     return RowResults(values, failed, errors)
+
+
+BLOCK = 256
+"""Rows evaluated together by an evaluator with a ``many`` method (the pairs' batched
+kernel). Blocks are aligned to multiples of BLOCK in the design's row numbers, so a
+row's block does not depend on the chunk boundaries (the kernel is batch-invariant
+anyway: this only keeps the batches' memory bounded)."""
+
+
+def _blocks(rows: range, size: int) -> list[list[int]]:
+    """``rows`` in consecutive blocks of at most ``size``, split at multiples of size."""
+    out, block = [], []
+    for row in rows:
+        if block and row % size == 0:
+            out.append(block)
+            block = []
+        block.append(row)
+    if block:
+        out.append(block)
+    return out
 
 
 def rows_dataset(
@@ -166,11 +205,14 @@ def pair_columns(outputs: tuple[str, ...]) -> dict[str, Column]:
     }
 
 
+def _plain(value: Any) -> Any:
+    """A design value as a Python scalar."""
+    return value.item() if isinstance(value, np.generic) else value
+
+
 def _set(scenario: dict, path: str, value: Any) -> None:
     section, key = path.split(".")
-    if isinstance(value, np.generic):
-        value = value.item()
-    scenario.setdefault(section, {})[key] = value
+    scenario.setdefault(section, {})[key] = _plain(value)
 
 
 def pair_evaluator(
@@ -188,16 +230,23 @@ def pair_evaluator(
     cache = ModelCache()
     carpet = study_carpet(name, study, defaults, design, seed=seed)
 
-    def evaluate(row: int) -> dict[str, Any]:
+    columns = {p: design[p].values for p in names}
+    try:  # resolved once; each row then checks only its factor values
+        resolved = resolve(base)
+    except ValueError:  # the base is valid only with the rows' values: in full
+        resolved = None
+
+    def scenario(row: int) -> dict:
+        if resolved is not None:
+            return resolve_changes(
+                resolved, {p: _plain(columns[p][row]) for p in names}
+            )
         s = {k: dict(v) for k, v in base.items()}
         for p in names:
-            _set(s, p, design[p].values[row])
-        res = run_pair(
-            s,
-            seed=pair_seed(seed, name, row, study.realisations),
-            carpet=carpet,
-            cache=cache,
-        )
+            _set(s, p, columns[p][row])
+        return resolve(s)
+
+    def values(res) -> dict[str, Any]:
         return {
             **{o: res.outputs[o] for o in study.outputs},
             "bdpd": res.bdpd,
@@ -207,6 +256,39 @@ def pair_evaluator(
             "contact_lost": res.contact_lost,
         }
 
+    def evaluate(row: int) -> dict[str, Any]:
+        res = run_pair(
+            scenario(row),
+            seed=pair_seed(seed, name, row, study.realisations),
+            carpet=carpet,
+            cache=cache,
+            resolved=True,
+        )
+        return values(res)
+
+    def many(rows: list[int]) -> list:
+        """Rows as one batch (:func:`bdpd.scenario.run_pairs`): values or the error."""
+        out: list = [None] * len(rows)
+        todo, scenarios = [], []
+        for i, row in enumerate(rows):
+            try:
+                scenarios.append(scenario(row))
+                todo.append(i)
+            except ROW_ERRORS as err:
+                out[i] = err
+        results = run_pairs(
+            scenarios,
+            seeds=[pair_seed(seed, name, rows[i], study.realisations) for i in todo],
+            carpet=carpet,
+            cache=cache,
+            resolved=True,
+            errors=ROW_ERRORS,
+        )
+        for i, r in zip(todo, results, strict=True):
+            out[i] = r if isinstance(r, BaseException) else values(r)
+        return out
+
+    evaluate.many = many
     return evaluate
 
 

@@ -189,17 +189,11 @@ class BatchPasses:
     def bridge_displacement(self) -> np.ndarray:
         return self.states[6]
 
-    @property
-    def contact_force(self) -> np.ndarray:
-        """(passes, steps) tyre force [N] (negative: compression)."""
-        return -self.weight[:, None] + self.tyre_stiffness[:, None] * (
-            self.states[1] - self.road - self.states[6]
+    def contact_force(self, i: int) -> np.ndarray:
+        """(steps,) tyre force [N] of pass ``i`` (negative: compression)."""
+        return -self.weight[i] + self.tyre_stiffness[i] * (
+            self.states[1, i] - self.road[i] - self.states[6, i]
         )
-
-    @property
-    def contact_lost(self) -> np.ndarray:
-        """(passes,) whether the tyre was in tension at some sample."""
-        return np.any(self.contact_force > 0, axis=1)
 
     def initial_state(self, i: int) -> tuple[float, float, float, float]:
         """(u_body, u_axle, v_body, v_axle) of pass ``i`` at the first sample."""
