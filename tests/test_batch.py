@@ -167,3 +167,44 @@ def test_resolve_changes_equals_resolve(changes):
 def test_resolve_changes_refuses_what_resolve_refuses(changes, match):
     with pytest.raises(ValueError, match=match):
         resolve_changes(resolve({}), changes)
+
+
+def test_plate_paths_at_any_track_equal_the_exact_crossing():
+    """Issue 12 item 3: a plate's path at a new transverse position samples the
+    modes (and the static flexibility of the others) along the track, no crossing
+    build; against the crossing built for that track [measured <= 3e-14]."""
+    from bdpd.plate import plate_damage
+    from bdpd.simulation import plate_bridge
+
+    damage = plate_damage(0.3, span=10.0, at=0.7, band="third-1")
+    bridge = plate_bridge(elements_x=10, elements_y=4, modes=20, damage=damage)
+    from bdpd.vbi.batch import static_flexibility
+
+    flex = static_flexibility(bridge)
+    car = QuarterCar()
+    road = iso8608_profile(-11.0, 14.0, seed=4)
+    for y in (0.7, 1.3, 2.05):
+        path = modal_path(bridge, approach=10.0, dt=0.001, track=y, flexibility=flex)
+        ref = simulate_pass(crossing(bridge, approach=10.0, track=y), car, road)
+        batch = simulate_batch([path], [car], road.elevation(path.x)[None])
+        assert _rel(batch.bridge_displacement[0], ref.bridge_displacement) < 1e-6
+        assert _rel(batch.bridge_displacement[0], ref.bridge_displacement) < 1e-12
+
+
+def test_plate_pair_with_wander_builds_each_bridge_once():
+    s = {
+        "bridge": {"model": "plate", "elements": 10, "elements_y": 4},
+        "road": {"approach": 10.0},
+        "damage": {"depth": 0.2},
+    }
+    rows = []
+    for yb, ym in ((0.0, 0.1), (-0.2, 0.3), (0.25, -0.1)):
+        rows.append({**s, "wander": {"baseline": yb, "monitoring": ym}})
+    cache = ModelCache()
+    carpet = scenario_carpet(resolve(s), seed=1)
+    out = run_pairs(rows, seeds=[0, 1, 2], carpet=carpet, cache=cache)
+    assert len(cache._bridges) == 2  # healthy and damaged, whatever the tracks
+    for i, row in enumerate(rows):
+        ref = pair_by_passes(resolve(row), seed=i, carpet=carpet)
+        peak = np.max(np.abs(ref.bdpd))
+        assert np.max(np.abs(out[i].bdpd - ref.bdpd)) <= 1e-9 * peak
