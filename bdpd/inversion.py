@@ -171,13 +171,15 @@ def oscillator_response(
     u[1] = u0 + dt * v0 + 0.25 * dt**2 * (a0 + a1)
     if n == 2:
         return u
-    den = [
-        s_eff,
-        -(2.0 * mass - 0.5 * dt**2 * stiffness),
-        mass - 0.5 * dt * damping + 0.25 * dt**2 * stiffness,
+    a1n = -(2.0 * mass - 0.5 * dt**2 * stiffness) / s_eff
+    a2n = (mass - 0.5 * dt * damping + 0.25 * dt**2 * stiffness) / s_eff
+    b0n = 0.25 * dt**2 / s_eff
+    num, den = [b0n, 2.0 * b0n, b0n], [1.0, a1n, a2n]
+    # state of the transposed direct form after samples 0 and 1 (as lfiltic)
+    zi = [
+        2.0 * b0n * force[1] + b0n * force[0] - a1n * u[1] - a2n * u[0],
+        b0n * force[1] - a2n * u[1],
     ]
-    num = [0.25 * dt**2, 0.5 * dt**2, 0.25 * dt**2]
-    zi = scipy.signal.lfiltic(num, den, y=[u[1], u[0]], x=[force[1], force[0]])
     u[2:], _ = scipy.signal.lfilter(num, den, force[2:], zi=zi)
     return u
 

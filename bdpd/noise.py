@@ -143,7 +143,12 @@ def add_channel_noise(
         }
     x = _checks.finite_array("signals", signals, ndim=2)
     gens = spawn(seed, x.shape[0])
+    if snr is None:
+        return x.copy()
     out = np.empty_like(x)
-    for i, g in enumerate(gens):
-        out[i] = add_noise(x[i], snr_db=snr, seed=g)
+    scale = 10.0 ** (-snr / 20.0)
+    for i, g in enumerate(gens):  # add_noise of each row, without re-checking it
+        xi = x[i]
+        sd = float(np.sqrt(np.mean(xi * xi)) * scale) if xi.size else 0.0
+        out[i] = xi + sd * g.standard_normal(xi.shape)
     return out

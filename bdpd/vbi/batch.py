@@ -286,7 +286,22 @@ def rigid_road_batch(
     m, c, k = vehicle.matrices()
     integ = integrator(m, c, k, dt)
     s0 = np.concatenate([u0, v0], axis=1)  # (passes, 4)
-    vinv, vec = integ.vinv, integ.vec
+    out = np.empty((6, *load.shape))
+    for b0 in range(0, load.shape[0], ROAD_BLOCK):  # blocks that stay in cache
+        rows = slice(b0, b0 + ROAD_BLOCK)
+        out[:, rows] = _rigid_block(integ, c, k, load[rows], s0[rows])
+    return out
+
+
+ROAD_BLOCK = 16
+"""Passes per block of :func:`rigid_road_batch` (its arrays stay in the CPU cache)."""
+
+
+def _rigid_block(integ, c, k, load, s0):
+    """:func:`rigid_road_batch` of a few passes."""
+    vinv, vec, minv = integ.vinv, integ.vec, integ.minv
+    # accelerations straight from the eigen-components: a = M^-1 (f - C v - K u)
+    to_acc = -minv @ np.hstack([k, c]) @ vec  # (2, 4) complex
     s = np.zeros((6, *load.shape))
     done: set[int] = set()
     for j in range(4):
@@ -300,18 +315,23 @@ def rigid_road_batch(
             [1.0], [1.0, -integ.lam[j]], drive, axis=1, zi=(integ.lam[j] * y0)[:, None]
         )
         partner = integ._partner[j]
+        twice = 1.0
         if partner is not None:  # the conjugate component adds the conjugate
             done.add(partner)
-        yr, yi = y.real, y.imag
-        for i in range(4):
-            part = yr * vec[i, j].real - yi * vec[i, j].imag
-            s[i] += 2.0 * part if partner is not None else part
+            twice = 2.0
+        yr, yi = y.real.copy(), y.imag.copy()
+        for i, coef in enumerate((*vec[:, j], *to_acc[:, j])):
+            s[i] += (twice * coef.real) * yr - (twice * coef.imag) * yi
     s[:4, :, 0] = s0.T  # exact, not through the eigenbasis
-    minv = integ.minv
-    rhs_b = -(s[2] * c[0, 0] + s[0] * k[0, 0] + s[3] * c[0, 1] + s[1] * k[0, 1])
-    rhs_a = load - (s[2] * c[1, 0] + s[0] * k[1, 0] + s[3] * c[1, 1] + s[1] * k[1, 1])
-    s[4] = rhs_b * minv[0, 0] + rhs_a * minv[0, 1]
-    s[5] = rhs_b * minv[1, 0] + rhs_a * minv[1, 1]
+    s[4] += load * minv[0, 1]
+    s[5] += load * minv[1, 1]
+    rhs = [
+        (load[:, 0] if i == 1 else 0.0)
+        - sum(c[i, j] * s0[:, 2 + j] + k[i, j] * s0[:, j] for j in range(2))
+        for i in range(2)
+    ]
+    for i in range(2):  # the initial sample from the initial state itself
+        s[4 + i, :, 0] = minv[i, 0] * rhs[0] + minv[i, 1] * rhs[1]
     return s
 
 

@@ -1,0 +1,122 @@
+"""Benchmark: pairs per second inside an evaluation job, batched (issue 12).
+
+Evaluates rows of the shipped config's studies exactly as an evaluation job does
+(:func:`bdpd.study.evaluate_rows` on the study's design table, one core), after the
+job's set-up (first block, which builds the healthy crossing), and reports per study
+the wall rate and the CPU rate (``time.process_time``, less sensitive to other jobs
+on a shared machine) with the load average during the run:
+
+* ``sobol_main``: beam with wander, 60 dB-class noise, truck errors and a new crack
+  depth per Saltelli base sample (every pass on its own track);
+* ``sobol_main_fixed_depth``: the same rows at one crack depth (the pass cost alone);
+* ``paper_wander``: the 10 m plate (20 x 10 elements, 20 modes), each pass at its own
+  transverse position.
+
+Also the cost of the parts: a damaged beam bridge for a new depth (FE model, modes,
+static flexibility, wheel path) and a plate path at a new transverse position.
+
+Usage: ``OPENBLAS_NUM_THREADS=1 python benchmarks/bench_batch.py [--rows 512]
+[--json]`` (the workflow runs every job with one BLAS thread).
+"""
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import time
+from pathlib import Path
+
+import yaml
+
+from bdpd.scenario import ModelCache, resolve
+from bdpd.study import design_table, evaluate_rows
+from bdpd.study.parse import as_study, study_scenario
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def _rate(name, study, defaults, design, rows, seed):
+    start = 0
+    warm = range(start, min(design.sizes["sample"], 8))
+    evaluate_rows(name, study, defaults, design, warm, seed=seed, log=lambda m: None)
+    n = min(rows, design.sizes["sample"])
+    load0 = os.getloadavg()[0]
+    t0, c0 = time.perf_counter(), time.process_time()
+    evaluate_rows(
+        name, study, defaults, design, range(n), seed=seed, log=lambda m: None
+    )
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    return {
+        "rows": n,
+        "pairs_per_s_wall": round(n / wall, 1),
+        "pairs_per_s_cpu": round(n / cpu, 1),
+        "ms_per_pair_cpu": round(1e3 * cpu / n, 2),
+        "load_average": round(0.5 * (load0 + os.getloadavg()[0]), 1),
+    }
+
+
+def _median_ms(fn, repeat=5):
+    fn()
+    ts = []
+    for _ in range(repeat):
+        c0 = time.process_time()
+        fn()
+        ts.append(time.process_time() - c0)
+    return round(1e3 * statistics.median(ts), 2)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rows", type=int, default=512)
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    cfg = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    defaults, seed = cfg["defaults"], cfg["seed"]
+    studies = cfg["studies"]
+    result = {}
+    sobol = studies["sobol_main"]
+    fixed = {
+        **sobol,
+        "damage": {"depth": 0.2},
+        "factors": {k: v for k, v in sobol["factors"].items() if k != "damage.depth"},
+    }
+    for name, study, rows in (
+        ("sobol_main", sobol, args.rows),
+        ("sobol_main_fixed_depth", fixed, args.rows),
+        ("paper_wander", studies["paper_wander"], min(args.rows, 50)),
+    ):
+        design = design_table(name, study, seed=seed)
+        result[name] = _rate(name, study, defaults, design, rows, seed)
+
+    # parts: a damaged beam bridge and a plate path at a new position
+    beam = resolve(study_scenario(defaults, as_study(sobol, name="sobol_main")))
+    depths = iter(0.01 + 0.4 * k / 1000 for k in range(1000))
+
+    def damaged_beam():
+        s = {k: dict(v) for k, v in beam.items()}
+        s["damage"]["depth"] = next(depths)
+        ModelCache().path(s, damaged=True, y=0.0)
+
+    plate = resolve(
+        study_scenario(defaults, as_study(studies["paper_wander"], name="paper_wander"))
+    )
+    cache = ModelCache()
+    cache.path(plate, damaged=True, y=1.0)
+    tracks = iter(0.5 + 2.0 * k / 1000 for k in range(1000))
+    result["parts_ms_cpu"] = {
+        "damaged_beam_bridge_and_path": _median_ms(damaged_beam),
+        "plate_path_at_new_track": _median_ms(
+            lambda: cache.path(plate, damaged=True, y=next(tracks))
+        ),
+    }
+    result["machine"] = (
+        f"{platform.machine()}, {os.cpu_count()} cores, Python "
+        f"{platform.python_version()}, OPENBLAS_NUM_THREADS="
+        f"{os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}"
+    )
+    print(json.dumps(result, indent=2))
+
+
+if __name__ == "__main__":
+    main()
