@@ -1,7 +1,7 @@
 # Default studies of `snakemake -j2 all`. Every key is documented in config/README.md
 # and in workflow/schemas/config.schema.yaml; unknown keys are rejected.
 seed: 20161
-chunk_size: 128
+chunk_size: 1024                    # rows per job: start-up (~0.3 s) small against the rows
 
 defaults:
   bridge: {model: beam, span: 10.0, elements: 100, damping_ratio: 0.03}
@@ -133,8 +133,8 @@ studies:
     design: monte_carlo
     bridge: {model: plate, elements: 20}   # the paper's 10 x 20 mesh (20 along the span)
     damage: {depth: 0.2}
-    samples: 100                    # a plate crossing per pass and position
-    chunk_size: 50
+    samples: 100                    # each pass at its own position: the plate's modes
+    chunk_size: 100                 # sampled along its track (two bridges per job)
     factors:
       wander.baseline: {dist: blab_litzka, sigma: 0.25}   # sigma unverified
       wander.monitoring: {dist: blab_litzka, sigma: 0.25}

@@ -208,3 +208,24 @@ def test_plate_pair_with_wander_builds_each_bridge_once():
         ref = pair_by_passes(resolve(row), seed=i, carpet=carpet)
         peak = np.max(np.abs(ref.bdpd))
         assert np.max(np.abs(out[i].bdpd - ref.bdpd)) <= 1e-9 * peak
+
+
+def test_cost_model_plate_wander_rebuilds_no_bridge():
+    """The cost model follows the batched kernel: a plate's wheel track changes
+    only its path (no bridge per row), a crack depth per row one bridge."""
+    from bdpd.pipeline import resources
+    from bdpd.study import parse_study
+
+    defaults = {"bridge": {"model": "plate", "elements": 20}}
+    wander = {"wander.monitoring": {"dist": "blab_litzka"}}
+    depth = {"damage.depth": {"dist": "uniform", "low": 0.0, "high": 0.5}}
+    plate_w, plate_d = (
+        parse_study(
+            "s", {"design": "monte_carlo", "samples": 8, "factors": f}, defaults
+        )
+        for f in (wander, depth)
+    )
+    assert resources.crossings_rebuilt(plate_w, "plate") == 0
+    assert resources.crossings_rebuilt(plate_d, "plate") == 1
+    w, d = (resources.evaluation_cost(s, defaults) for s in (plate_w, plate_d))
+    assert w.per_row_s < d.per_row_s

@@ -54,8 +54,8 @@ def test_runtime_grows_with_rows_and_span():
     cs, cl = (resources.evaluation_cost(s, DEFAULTS) for s in (short, long))
     assert cl.per_row_s > cs.per_row_s and cl.mem_mb > cs.mem_mb
     assert resources.evaluate_runtime(
-        long, DEFAULTS, rows=5000
-    ) > resources.evaluate_runtime(short, DEFAULTS, rows=5000)
+        long, DEFAULTS, rows=50_000
+    ) > resources.evaluate_runtime(short, DEFAULTS, rows=50_000)
 
 
 def test_minimums_respected_and_ishigami_cheap():

@@ -14,19 +14,28 @@ import math
 from collections.abc import Callable, Mapping
 from typing import NamedTuple
 
-from bdpd.scenario import CROSSING_KEYS, GRID_POINTS, PLATE_TRACK_KEYS, resolve
+from bdpd.scenario import CROSSING_KEYS, GRID_POINTS, resolve
 from bdpd.study.parse import as_study, study_scenario
 from bdpd.study.spec import CartesianStudy, DetectionStudy, SobolStudy, Study, StudyLike
 
 JOB_START_S = 20.0
 """Start-up of a job [s]: Python, Snakemake and bdpd imports, reading the inputs."""
-PAIR_S = 0.03
-"""One pair of passes [s] (beam, or plate with 20 modes) over :data:`REF_STEPS`."""
+PAIR_S = 0.008
+"""One pair of passes [s] (beam, or plate with 20 modes) over :data:`REF_STEPS`, in
+the batched kernel (:func:`bdpd.scenario.run_pairs`): measured 5-7 ms of CPU per pair
+by ``benchmarks/bench_batch.py`` on a busy machine."""
 REF_STEPS = 4400
 """Time steps of the reference pass: (100 m approach + 10 m span) / (25 m/s x 1 ms)."""
-CROSSING_S = {"beam": 0.2, "plate": 7.0}
-"""Building one bridge crossing [s] (FE model, modes, influence matrices): a beam of
-100 elements with 1200 steps on the bridge (30 m), a plate of 100 x 10 elements."""
+CROSSING_S = {"beam": 0.015, "plate": 7.0}
+"""Building one bridge [s] (FE model, modes, static flexibility: no influence matrix
+in the batched kernel): a beam of 100 elements (measured 7 ms of CPU), a plate of
+100 x 10 elements."""
+PLATE_PATH_S = 0.004
+"""Sampling a plate's modes along a new wheel track [s] (20 x 10 elements: measured
+3.6 ms of CPU), per pass of a plate study."""
+BATCH_MB = 150.0
+"""Memory of one block of rows in the batched kernel (:data:`bdpd.study.evaluate.BLOCK`
+rows, two passes of 4401 samples each) [MB]."""
 RUNTIME_SAFETY = 3.0
 """Factor on the estimated runtime."""
 MIN_RUNTIME = 5
@@ -80,10 +89,10 @@ def extreme(study: Study, base: Mapping, path: str, pick: Callable) -> float:
 
 
 def crossings_rebuilt(study: Study, model: str) -> int:
-    """Crossings a row builds anew: 0 if no varied factor changes the bridge model,
-    1 if only the damage varies (the healthy crossing is reused), else 2."""
-    keys = CROSSING_KEYS + (PLATE_TRACK_KEYS if model == "plate" else ())
-    varied = [p for p in study.factor_names() if p.startswith(keys)]
+    """Bridges a row builds anew: 0 if no varied factor changes the bridge model,
+    1 if only the damage varies (the healthy bridge is reused), else 2. A plate's
+    wheel track (:data:`bdpd.scenario.PLATE_TRACK_KEYS`) changes only the path."""
+    varied = [p for p in study.factor_names() if p.startswith(CROSSING_KEYS)]
     if not varied:
         return 0
     if all(p.startswith("damage.") for p in varied):
@@ -105,13 +114,15 @@ def evaluation_cost(study: StudyLike, defaults: Mapping) -> EvaluationCost:
     on_bridge = span / (speed * dt)
     elements = extreme(study, base, "bridge.elements", max)
     if model == "beam":
-        crossing_s = CROSSING_S["beam"] * (on_bridge / 1200) ** 2 * elements / 100
-        crossing_mb = 2 * 8 * on_bridge**2 / 1e6  # two dense influence matrices
+        crossing_s = CROSSING_S["beam"] * (elements / 100) ** 3
+        crossing_mb = 2 * 8 * on_bridge**2 / 1e6  # influence matrices (iterative)
+        path_s = 0.0
     else:
         size = elements * extreme(study, base, "bridge.elements_y", max) / 1000
         crossing_s = CROSSING_S["plate"] * size
         crossing_mb = PLATE_CROSSING_MB * size * max(1.0, steps / REF_STEPS)
-    pair_s = PAIR_S * steps / REF_STEPS
+        path_s = 2 * PLATE_PATH_S * size / 0.2 * on_bridge / 400
+    pair_s = PAIR_S * steps / REF_STEPS + path_s
     if isinstance(study, DetectionStudy):
         # crossings for each depth and the signature, then campaigns of passes
         setup = (len(study.depths) + 2) * crossing_s
@@ -120,7 +131,9 @@ def evaluation_cost(study: StudyLike, defaults: Mapping) -> EvaluationCost:
         setup = 2 * crossing_s
         per_row = pair_s + crossings_rebuilt(study, model) * crossing_s
     return EvaluationCost(
-        JOB_START_S + setup, per_row, BASE_MB + CACHED_CROSSINGS * crossing_mb
+        JOB_START_S + setup,
+        per_row,
+        BASE_MB + BATCH_MB * steps / REF_STEPS + CACHED_CROSSINGS * crossing_mb,
     )
 
 
