@@ -117,7 +117,7 @@ def run_rows(
     return RowResults(values, failed, errors)
 
 
-BLOCK = 256
+BLOCK = 128
 """Rows evaluated together by an evaluator with a ``many`` method (the pairs' batched
 kernel). Blocks are aligned to multiples of BLOCK in the design's row numbers, so a
 row's block does not depend on the chunk boundaries (the kernel is batch-invariant
