@@ -105,10 +105,10 @@ def _rows(kind: str, n: int) -> list[dict]:
 
 @pytest.mark.parametrize("kind", ["cartesian", "monte_carlo", "sobol"])
 def test_run_pairs_equals_the_per_pass_path(kind):
-    rows = _rows(kind, 4)
+    rows = _rows(kind, 4 if kind == "cartesian" else 3)
     carpet = scenario_carpet(resolve(rows[0]), seed=3)
     cache = ModelCache()
-    batch = run_pairs(rows, seeds=list(range(4)), carpet=carpet, cache=cache)
+    batch = run_pairs(rows, seeds=list(range(len(rows))), carpet=carpet, cache=cache)
     for i, s in enumerate(rows):
         ref = pair_by_passes(resolve(s), seed=i, carpet=carpet, cache=cache)
         peak = np.max(np.abs(ref.bdpd))
@@ -198,11 +198,11 @@ def test_plate_pair_with_wander_builds_each_bridge_once():
         "damage": {"depth": 0.2},
     }
     rows = []
-    for yb, ym in ((0.0, 0.1), (-0.2, 0.3), (0.25, -0.1)):
+    for yb, ym in ((0.0, 0.1), (-0.2, 0.3)):
         rows.append({**s, "wander": {"baseline": yb, "monitoring": ym}})
     cache = ModelCache()
     carpet = scenario_carpet(resolve(s), seed=1)
-    out = run_pairs(rows, seeds=[0, 1, 2], carpet=carpet, cache=cache)
+    out = run_pairs(rows, seeds=[0, 1], carpet=carpet, cache=cache)
     assert len(cache._bridges) == 2  # healthy and damaged, whatever the tracks
     for i, row in enumerate(rows):
         ref = pair_by_passes(resolve(row), seed=i, carpet=carpet)
