@@ -17,11 +17,11 @@ noise, in that order. A study that wants common random numbers (one road for eve
 sample) passes its own ``carpet``.
 """
 
-import copy
+import dataclasses
 import functools
 import json
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -30,11 +30,14 @@ import numpy as np
 from bdpd import parameters
 from bdpd.beam import table2_section
 from bdpd.difference import INDICATORS, bdpd, indicators
+from bdpd.inversion import apparent_profile
 from bdpd.measurement import MeasuredPass, measure_pass
-from bdpd.modal import modal_bridge
+from bdpd.modal import ModalBridge, modal_bridge
+from bdpd.noise import add_channel_noise
 from bdpd.road import Carpet, SmoothProfile, iso8608_carpet
 from bdpd.simulation import beam_damage
 from bdpd.vbi import AxleCrossing, Crossing, axle_crossing, crossing, simulate_pass
+from bdpd.vbi.batch import ModalPath, modal_path, simulate_batch, static_flexibility
 from bdpd.vbi.kinematics import pass_kinematics
 from bdpd.vehicle import (
     PROPERTY_NAMES,
@@ -66,7 +69,7 @@ def resolve(scenario: Mapping | None = None) -> dict:
     ValueError
         Naming the dotted key (e.g. ``damage.depth``) and the allowed values.
     """
-    out = copy.deepcopy(DEFAULTS)
+    out = {section: dict(values) for section, values in DEFAULTS.items()}  # scalars
     for section, values in (scenario or {}).items():
         if section not in DEFAULTS:
             raise ValueError(
@@ -91,6 +94,71 @@ def _validate(s: dict) -> None:
     _validate_supports(s)
     _validate_vehicle(s)
     _validate_motion(s)
+    _validate_wheels(s)
+
+
+SUPPORT_RULE_KEYS = (
+    "bridge.",
+    "damage.span",
+    "damage.bearing",
+    "damage.bearing_stiffness",
+    "damage.bearing_rotational_stiffness",
+)
+"""Keys (a trailing ``.``: a section) read by :func:`_validate_supports`."""
+MOTION_RULE_KEYS = (
+    "bridge.",
+    "vehicle.speed",
+    "vehicle.acceleration",
+    "measurement.dt",
+    "road.approach",
+    "road.exit",
+)
+"""Keys read by :func:`_validate_motion`."""
+VEHICLE_RULE_KEYS = (
+    "vehicle.",
+    "inversion.",
+    "bridge.",
+    "measurement.dt",
+    "road.approach",
+    "road.exit",
+)
+"""Keys read by :func:`_validate_vehicle`."""
+
+
+def resolve_changes(base: Mapping, changes: Mapping) -> dict:
+    """:func:`resolve` of a resolved scenario ``base`` with the dotted keys of
+    ``changes`` set (e.g. a design row's factor values).
+
+    The same result and the same errors as resolving the merged scenario, at a
+    fraction of the cost: only the changed keys are checked by their spec, and the
+    cross-field rules that read one of them (:data:`SUPPORT_RULE_KEYS`,
+    :data:`VEHICLE_RULE_KEYS`, :data:`MOTION_RULE_KEYS`; the wheel positions
+    always) run again.
+    """
+    s = {section: dict(values) for section, values in base.items()}
+    for path, value in changes.items():
+        p = parameters.param(path)
+        s[p.section][p.key] = parameters.check(p, value)
+
+    def touched(keys: tuple[str, ...]) -> bool:
+        return any(
+            path.startswith(k) if k.endswith(".") else path == k
+            for path in changes
+            for k in keys
+        )
+
+    if touched(SUPPORT_RULE_KEYS):
+        _validate_supports(s)
+    if touched(VEHICLE_RULE_KEYS):
+        _validate_vehicle(s)
+    if touched(MOTION_RULE_KEYS):
+        _validate_motion(s)
+    _validate_wheels(s)
+    return s
+
+
+def _validate_wheels(s: dict) -> None:
+    """Both passes' wheels on the deck (plate) and on the carpet, naming the key."""
     width = deck_width(s)
     for which in ("baseline", "monitoring"):
         y = wheel_position(s, which)
@@ -340,6 +408,8 @@ class ModelCache:
     max_size: int = 8
     _store: dict = field(default_factory=dict)
     _passes: dict = field(default_factory=dict)
+    _bridges: dict = field(default_factory=dict)
+    _paths: dict = field(default_factory=dict)
 
     def forward(
         self, s: Mapping, *, damaged: bool, y: float, carpet, vehicle: QuarterCar
@@ -357,7 +427,7 @@ class ModelCache:
             spacing,
             y,
             carpet,  # the object itself: held by the key, so never confused with another
-            json.dumps(vehicle.describe(), sort_keys=True),
+            _vehicle_key(vehicle),
             s["solver"]["method"],
             s["solver"]["tol"],
         )
@@ -380,6 +450,46 @@ class ModelCache:
             self._passes.pop(next(iter(self._passes)))
         return res
 
+    def path(self, s: Mapping, *, damaged: bool, y: float) -> ModalPath:
+        """The wheel path of the batched kernel at transverse position ``y``, cached.
+
+        The bridge (FE model, modes, static flexibility) is built once per bridge and
+        damage; a plate's path at a new ``y`` only samples its modes along the track.
+        """
+        plate = s["bridge"]["model"] == "plate"
+        key = _crossing_key(s, damaged=damaged, track=y if plate else None)
+        if key in self._paths:
+            value = self._paths.pop(key)
+        else:
+            bridge, flex = self.bridge(s, damaged=damaged)
+            value = modal_path(
+                bridge,
+                speed=s["vehicle"]["speed"],
+                approach=s["road"]["approach"],
+                dt=s["measurement"]["dt"],
+                track=y if plate else None,
+                acceleration=s["vehicle"]["acceleration"],
+                exit=s["road"]["exit"],
+                flexibility=flex,
+            )
+        self._paths[key] = value
+        while len(self._paths) > 16 * self.max_size:
+            self._paths.pop(next(iter(self._paths)))
+        return value
+
+    def bridge(self, s: Mapping, *, damaged: bool):
+        """(ModalBridge, its static flexibility or None) of the scenario, cached."""
+        key = _crossing_key(s, damaged=damaged, track=None)
+        if key in self._bridges:
+            value = self._bridges.pop(key)
+        else:
+            bridge = build_bridge(s, damaged=damaged)
+            value = (bridge, static_flexibility(bridge))
+        self._bridges[key] = value
+        while len(self._bridges) > self.max_size:
+            self._bridges.pop(next(iter(self._bridges)))
+        return value
+
     def crossing(
         self,
         s: Mapping,
@@ -400,6 +510,17 @@ class ModelCache:
         while len(self._store) > self.max_size:
             self._store.pop(next(iter(self._store)))
         return value
+
+
+def _vehicle_key(vehicle) -> tuple:
+    """Hashable key of a vehicle's properties (a quarter car's fields without the
+    deep copy of ``describe``)."""
+    if type(vehicle) is QuarterCar:
+        return tuple((f, getattr(vehicle, f)) for f in QUARTER_CAR_FIELDS)
+    return (type(vehicle).__name__, json.dumps(vehicle.describe(), sort_keys=True))
+
+
+QUARTER_CAR_FIELDS = tuple(f.name for f in dataclasses.fields(QuarterCar))
 
 
 CROSSING_KEYS = (
@@ -506,19 +627,8 @@ def is_damaged(s: Mapping) -> bool:
     return s["damage"]["depth"] > 0 or s["damage"]["bearing"] is not None
 
 
-def build_crossing(
-    s: Mapping,
-    *,
-    damaged: bool,
-    track: float | None,
-    axle_spacing: tuple | None = None,
-) -> Crossing | AxleCrossing:
-    """Healthy or damaged bridge of the scenario, prepared for its passes.
-
-    ``axle_spacing`` [m behind the first axle]: the crossing of a multi-axle vehicle
-    (:func:`bdpd.vbi.axle_crossing`); None: the quarter car's
-    (:func:`bdpd.vbi.crossing`).
-    """
+def build_bridge(s: Mapping, *, damaged: bool) -> ModalBridge:
+    """Healthy or damaged bridge of the scenario in modal coordinates."""
     b, d = s["bridge"], s["damage"]
     depth = d["depth"] if damaged else 0.0
     if b["model"] == "beam":
@@ -570,10 +680,25 @@ def build_crossing(
             damage=damage,
             **_material(s),
         )
-    bridge = modal_bridge(fe, damping_ratio=b["damping_ratio"], modes=b["modes"])
+    return modal_bridge(fe, damping_ratio=b["damping_ratio"], modes=b["modes"])
+
+
+def build_crossing(
+    s: Mapping,
+    *,
+    damaged: bool,
+    track: float | None,
+    axle_spacing: tuple | None = None,
+) -> Crossing | AxleCrossing:
+    """Healthy or damaged bridge of the scenario, prepared for its passes.
+
+    ``axle_spacing`` [m behind the first axle]: the crossing of a multi-axle vehicle
+    (:func:`bdpd.vbi.axle_crossing`); None: the quarter car's
+    (:func:`bdpd.vbi.crossing`).
+    """
     if axle_spacing is not None:
         return axle_crossing(
-            bridge,
+            build_bridge(s, damaged=damaged),
             axle_spacing,
             speed=s["vehicle"]["speed"],
             approach=s["road"]["approach"],
@@ -583,7 +708,7 @@ def build_crossing(
             exit=s["road"]["exit"],
         )
     return crossing(
-        bridge,
+        build_bridge(s, damaged=damaged),
         speed=s["vehicle"]["speed"],
         approach=s["road"]["approach"],
         dt=s["measurement"]["dt"],
@@ -749,8 +874,29 @@ def run_pair(
         Reuse bridge crossings across calls.
     resolved : bool
         Skip :func:`resolve` (the caller already validated the scenario).
+
+    Notes
+    -----
+    With the coupled solver (the default) the pair runs as a batch of one through
+    :func:`run_pairs` (the modal recurrence of :mod:`bdpd.vbi.batch`); the iterative
+    solver runs :func:`scenario_pass` (:func:`bdpd.vbi.simulate_pass`) per pass.
     """
     s = scenario if resolved else resolve(scenario)
+    cache = ModelCache() if cache is None else cache
+    if batchable(s):  # one code path: the batched kernel with a batch of one
+        (result,) = run_pairs(
+            [s], seeds=[seed], carpet=carpet, cache=cache, resolved=True
+        )
+        return result
+    return pair_by_passes(s, seed=seed, carpet=carpet, cache=cache)
+
+
+def pair_by_passes(
+    s: Mapping, *, seed, carpet: Carpet | None = None, cache: ModelCache | None = None
+) -> PairResult:
+    """:func:`run_pair` of a resolved scenario pass by pass (:func:`scenario_pass`,
+    :func:`bdpd.vbi.simulate_pass` on the crossing's influence matrix): the path of
+    the iterative solver, and the reference the batched kernel is tested against."""
     cache = ModelCache() if cache is None else cache
     road_seed, noise_b, noise_m = _pair_seed(seed).spawn(3)
     if carpet is None:
@@ -841,13 +987,161 @@ def contact_bdpd(
     return np.array(diffs), np.array(trues)
 
 
+def batchable(s: Mapping) -> bool:
+    """Whether :func:`run_pairs` batches the passes of scenario ``s`` (the coupled
+    solver and a quarter car); other scenarios run :func:`run_pair`."""
+    return s["solver"]["method"] == "coupled"
+
+
+def run_pairs(
+    scenarios: Sequence[Mapping],
+    *,
+    seeds: Sequence,
+    carpet: Carpet | None = None,
+    cache: ModelCache | None = None,
+    resolved: bool = False,
+    errors: tuple[type[BaseException], ...] = (),
+) -> list:
+    """:func:`run_pair` of many scenarios, their forward passes run as one batch.
+
+    Three stages, each over every pass: the wheel paths (:meth:`ModelCache.path`) and
+    road tracks; the forward passes, grouped by their kinematics and run by the
+    batched coupled solver (:func:`bdpd.vbi.batch.simulate_batch`); then per pass the
+    sensor noise and the inversion (:func:`bdpd.measurement.measure_pass`'s steps,
+    same seeds), and per pair the BDPD. A pair's result does not depend on the other
+    scenarios of the call, bit for bit, and equals :func:`run_pair` to round-off
+    (which runs the influence-matrix solver of :func:`bdpd.vbi.simulate_pass`).
+
+    Parameters
+    ----------
+    scenarios : sequence of mapping
+        Scenarios as for :func:`run_pair` (validated unless ``resolved``).
+    seeds : sequence
+        One seed per scenario (int or SeedSequence).
+    carpet, cache, resolved
+        As for :func:`run_pair`.
+    errors : tuple of exception types
+        A pair raising one of these gets the exception in its place in the result;
+        any other exception propagates.
+
+    Returns
+    -------
+    list of PairResult (or exception)
+        In the order of ``scenarios``.
+    """
+    cache = ModelCache() if cache is None else cache
+    if len(seeds) != len(scenarios):
+        raise ValueError("run_pairs needs one seed per scenario")
+    results: list = [None] * len(scenarios)
+    rows = []  # (index, scenario, inversion model, [(path, noise seed, y)] x 2)
+    passes = []  # (path, true vehicle, road elevation)
+    for i, (scenario, seed) in enumerate(zip(scenarios, seeds, strict=True)):
+        try:
+            s = scenario if resolved else resolve(scenario)
+            vehicle, model = vehicles(s)
+            if not (batchable(s) and type(vehicle) is QuarterCar):
+                results[i] = pair_by_passes(s, seed=seed, carpet=carpet, cache=cache)
+                continue
+            road_seed, noise_b, noise_m = _pair_seed(seed).spawn(3)
+            c = scenario_carpet(s, seed=road_seed) if carpet is None else carpet
+            mine = []
+            for which, damaged, noise_seed in (
+                ("baseline", False, noise_b),
+                ("monitoring", True, noise_m),
+            ):
+                y = wheel_position(s, which)
+                if c is not None and not c.y[0] <= y <= c.y[-1]:
+                    raise ValueError(
+                        f"wander.{which}: the wheel at y = {y:g} m is off the given "
+                        f"carpet [{c.y[0]:g}, {c.y[-1]:g}] m"
+                    )
+                path = cache.path(s, damaged=damaged, y=y)
+                road = (
+                    np.zeros(path.steps) if c is None else c.track(y).elevation(path.x)
+                )
+                mine.append((len(passes), noise_seed, y))
+                passes.append((path, vehicle, road))
+            rows.append((i, s, model, mine))
+        except errors as err:
+            results[i] = err
+    forward = _forward_batches(passes)
+    for i, s, model, mine in rows:
+        try:
+            results[i] = _pair_result(
+                s, model, [(forward[k], ns, y) for k, ns, y in mine]
+            )
+        except errors as err:
+            results[i] = err
+    return results
+
+
+def _forward_batches(passes: list) -> list:
+    """Forward passes (BatchPasses, row) of ``(path, vehicle, road)``, batched by the
+    paths' kinematics."""
+    groups: dict[tuple, list[int]] = {}
+    for k, (path, _, _) in enumerate(passes):
+        groups.setdefault(path.shape_key, []).append(k)
+    out: list = [None] * len(passes)
+    for members in groups.values():
+        batch = simulate_batch(
+            [passes[k][0] for k in members],
+            [passes[k][1] for k in members],
+            np.stack([passes[k][2] for k in members]),
+        )
+        for row, k in enumerate(members):
+            out[k] = (batch, row)
+    return out
+
+
+def _pair_result(s: Mapping, model: QuarterCar, two: list) -> PairResult:
+    """Noise, inversion and BDPD of a pair's two forward passes (the post-processing
+    of :func:`run_pair`, stage by stage)."""
+    grid = np.linspace(0.0, bridge_length(s), GRID_POINTS)
+    aps, truths, lost = [], [], False
+    for (batch, row), noise_seed, _ in two:
+        forces = batch.contact_force(row)
+        if not np.all(np.isfinite(batch.states[:, row])):
+            raise ArithmeticError("the forward pass is not finite")
+        acc = add_channel_noise(
+            np.stack([batch.body_acceleration[row], batch.axle_acceleration[row]]),
+            snr_db=s["measurement"]["snr_db"],
+            seed=noise_seed,
+        )
+        ap = apparent_profile(
+            acc[0],
+            acc[1],
+            vehicle=model,
+            dt=s["measurement"]["dt"],
+            initial_conditions=s["inversion"]["initial_conditions"],
+            true_state=batch.initial_state(row),
+        )
+        aps.append((batch.x, ap))
+        truths.append((batch.x, batch.bridge_displacement[row]))
+        lost = lost or bool(np.any(forces > 0))
+    diff = bdpd(*aps[0], *aps[1], grid=grid)
+    true = bdpd(*truths[0], *truths[1], grid=grid)
+    out = indicators(grid, diff, damage_at=damage_position(s))
+    out["bdpd_error"] = float(np.max(np.abs(diff - true)))
+    return PairResult(
+        x=grid,
+        bdpd=diff,
+        bdpd_true=true,
+        outputs=out,
+        positions=(two[0][2], two[1][2]),
+        contact_lost=lost,
+    )
+
+
 __all__ = [
     "DEFAULTS",
     "OUTPUTS",
     "ModelCache",
     "PairResult",
     "resolve",
+    "resolve_changes",
+    "pair_by_passes",
     "run_pair",
+    "run_pairs",
     "scenario_pass",
     "vehicles",
 ]
