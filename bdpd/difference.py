@@ -1,11 +1,15 @@
 """Bridge Displacement Profile Difference (BDPD) and its scalar indicators (paper §5).
 
 ``BDPD(x) = AP_monitoring(x) - AP_baseline(x)`` on a common grid of positions x in
-[0, L] from the bridge start. Passes sampled at other positions are interpolated
-linearly onto the grid.
+[0, L] from the bridge start. Passes sampled at other positions (other speeds,
+other sampling rates) are interpolated onto the grid by a cubic spline
+(:func:`on_grid`), not linearly: linear interpolation of two healthy passes at 24 and
+26 m/s leaves a road-only BDPD of tens of um (issue 13; README "Analysing measured
+passes" gives the numbers).
 """
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 
 from bdpd import _checks
 
@@ -25,22 +29,41 @@ def common_grid(span: float, *, spacing: float = 0.025) -> np.ndarray:
     return np.linspace(0.0, span, n)
 
 
+SPLINE_MARGIN = 20
+"""Samples kept on each side of the grid for the spline (the not-a-knot end
+condition's influence decays by ~0.27 per sample: 0.27**20 ~ 4e-12)."""
+
+
 def on_grid(x: np.ndarray, values: np.ndarray, grid: np.ndarray) -> np.ndarray:
     """Values of a pass sampled at positions ``x`` [m], interpolated onto ``grid``.
 
-    Raises if the pass does not cover the grid (beyond a round-off tolerance).
+    Cubic spline (not-a-knot) through the samples from :data:`SPLINE_MARGIN` samples
+    before the grid's start to as many after its end: accurate to fourth order in
+    the sample spacing for the road's bandwidth (ISO 8608 up to 4 cycle/m), where
+    linear interpolation is second order. A pass sampled exactly on the grid is
+    returned at its own samples.
+
+    Raises if ``x`` is not strictly increasing, or the pass does not cover the grid
+    (beyond a round-off tolerance).
     """
     x = _checks.finite_array("x", x)
     values = _checks.finite_array("values", values)
     if x.shape != values.shape:
         raise ValueError("x and values must have the same length")
+    _checks.increasing("x", x)
     tol = 1e-6 * max(1.0, float(np.max(np.abs(grid))))
     if x.min() > grid[0] + tol or x.max() < grid[-1] - tol:
         raise ValueError(
             f"the pass covers x = [{x.min():g}, {x.max():g}] m, "
             f"not the bridge [{grid[0]:g}, {grid[-1]:g}] m"
         )
-    return np.interp(grid, x, values)
+    lo = max(0, int(np.searchsorted(x, grid[0])) - SPLINE_MARGIN)
+    hi = min(x.size, int(np.searchsorted(x, grid[-1], side="right")) + SPLINE_MARGIN)
+    if hi - lo < 4:  # too few samples for a cubic: the line through them
+        return np.interp(grid, x[lo:hi], values[lo:hi])
+    xs = x[lo:hi]
+    # the round-off tolerance above: evaluate the ends inside the samples
+    return CubicSpline(xs, values[lo:hi])(np.clip(grid, xs[0], xs[-1]))
 
 
 def bdpd(

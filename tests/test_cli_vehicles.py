@@ -16,6 +16,7 @@ import yaml
 
 from bdpd.cli import main
 from bdpd.dataset import pass_dataset
+from bdpd.difference import on_grid
 from bdpd.inversion import apparent_profile
 from bdpd.road import iso8608_profile
 from bdpd.simulation import beam_bridge
@@ -185,9 +186,9 @@ def test_axle_averaged_bdpd(passes, name):
     d = out[name][1]
     c = b.sizes[ap_dim] - 1
     off = float(h.ap_offset[c])
-    by_hand = np.interp(
-        b.x.values, d.x.values - off, d.apparent_profile.values[:, c]
-    ) - np.interp(b.x.values, h.x.values - off, h.apparent_profile.values[:, c])
+    by_hand = on_grid(
+        d.x.values - off, d.apparent_profile.values[:, c], b.x.values
+    ) - on_grid(h.x.values - off, h.apparent_profile.values[:, c], b.x.values)
     np.testing.assert_allclose(b.bdpd.values[c], by_hand, rtol=0, atol=1e-15)
 
 
