@@ -111,7 +111,7 @@ def main(argv=None) -> int:
         plans,
         seed=sim_ss,
         damage=CRACK,
-        damaged_states=(STATES[1],),
+        damaged_states=() if args.healthy else (STATES[1],),
         bias=bias,
         lead_ins=lead_ins,
     )

@@ -1,0 +1,335 @@
+"""Pass files (bdpd.recording) and bdpd invert/campaign on them: round trips in both
+unit conventions, 500 Hz against 1 kHz, and every bad input the CLI must refuse."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+from bdpd import campaign as C
+from bdpd.cli import main
+from bdpd.recording import STANDARD_GRAVITY, RecordingWarning, lowpass, read_recording
+
+SPAN = 10.0
+STATES = ("baseline", "2026-12", "baseline", "2026-12")
+
+
+def _manifest(files, *, units="m/s2", gravity=False, extra=None, passes_extra=None):
+    d = {
+        "name": "t",
+        "bridge": {"span": SPAN},
+        "signals": {"units": units, "gravity_included": gravity},
+        "damage_at": 7.0,
+        "calibration": {"wander_sigma": 0.0, "snr_db": None, "road_spacing": 0.01},
+        "passes": [
+            {"file": f, "state": s, "bridge_start": 0.0, **(passes_extra or {})}
+            for f, s in zip(files, STATES, strict=False)
+        ],
+    }
+    d.update(extra or {})
+    return d
+
+
+@pytest.fixture(scope="module")
+def simulated():
+    """Four noise-free passes (two states, 24-26 m/s, own entry states) at 1 kHz."""
+    m = C.manifest_from_dict(_manifest([f"p{i}.csv" for i in range(4)]))
+    plans = [
+        C.PassPlan(s, v, 0.001, -40.0, SPAN + 2.0)
+        for s, v in zip(STATES, (24.0, 26.0, 25.3, 24.6), strict=True)
+    ]
+    passes = C.simulate_campaign(
+        m,
+        plans,
+        seed=11,
+        damage={"depth": 0.2, "at": 0.7},
+        damaged_states=("2026-12",),
+        lead_ins=(10.0, 25.0, 15.0, 30.0),
+    )
+    return m, passes, C.analyse_passes(passes, m)
+
+
+def _write_csv(path, rec, *, units, gravity, step=1):
+    scale = STANDARD_GRAVITY if units == "g" else 1.0
+    g = STANDARD_GRAVITY if gravity else 0.0
+    cols = [
+        rec.time,
+        *(
+            (rec.sensors[k] + g) / scale
+            for k in ("body_acceleration", "axle_acceleration")
+        ),
+        rec.position,
+    ]
+    rows = np.column_stack(cols)[::step]
+    with open(path, "w") as fh:
+        fh.write(
+            "# logger\ntime_s,body_acceleration,axle_acceleration,position_m,extra\n"
+        )
+        for r in rows:
+            fh.write(",".join(repr(float(v)) for v in r) + ",0\n")
+
+
+def _run_campaign(tmp_path, d, *extra):
+    (tmp_path / "manifest.yaml").write_text(yaml.safe_dump(d))
+    out = tmp_path / "campaign.nc"
+    code = main(["campaign", str(tmp_path / "manifest.yaml"), "-o", str(out), *extra])
+    return code, out
+
+
+@pytest.mark.parametrize("units,gravity", [("m/s2", False), ("g", True)])
+def test_round_trip_at_own_sampling(simulated, tmp_path, units, gravity, capsys):
+    m, passes, memory = simulated
+    files = []
+    for i, p in enumerate(passes):
+        files.append(f"p{i}.csv")
+        _write_csv(tmp_path / files[-1], p.recording, units=units, gravity=gravity)
+    code, out = _run_campaign(tmp_path, _manifest(files, units=units, gravity=gravity))
+    assert code == 0, capsys.readouterr().err
+    with xr.open_dataset(out) as ds:
+        assert ds.bdpd.dims == ("state", "x")
+        assert list(ds.state.values) == ["baseline", "2026-12"]
+        np.testing.assert_allclose(ds.bdpd.values, memory.bdpd, rtol=0, atol=1e-9)
+        np.testing.assert_array_equal(ds.bdpd.values[0], 0.0)
+        assert ds.apparent_profile.dims == ("pass", "x_road")
+        assert float(ds.bdpd_peak[1]) > 1e-4  # the crack's signature is there
+        assert json.loads(ds.attrs["pass_files_sha256"]).keys() == set(files)
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["states"]["2026-12"]["bdpd_peak"] == pytest.approx(
+        float(memory.indicators["bdpd_peak"][1]), abs=1e-9
+    )
+
+
+def test_500_hz_within_the_interpolation_target(simulated, tmp_path, capsys):
+    """The 1 kHz passes written at 500 Hz: BDPD within 5 % of the crack's peak."""
+    m, passes, memory = simulated
+    files = []
+    for i, p in enumerate(passes):
+        files.append(f"p{i}.csv")
+        _write_csv(tmp_path / files[-1], p.recording, units="g", gravity=True, step=2)
+    code, out = _run_campaign(tmp_path, _manifest(files, units="g", gravity=True))
+    assert code == 0, capsys.readouterr().err
+    with xr.open_dataset(out) as ds:
+        peak = float(memory.indicators["bdpd_peak"][1])
+        err = float(np.max(np.abs(ds.bdpd.values[1] - memory.bdpd[1])))
+    print(
+        f"500 Hz vs 1 kHz: max |dBDPD| = {err * 1e6:.2f} um, {100 * err / peak:.2f} % of the peak {peak * 1e6:.1f} um"
+    )
+    assert err <= 0.05 * peak
+
+
+def test_units_and_gravity_warnings(simulated, tmp_path):
+    _, passes, _ = simulated
+    path = tmp_path / "p.csv"
+    _write_csv(path, passes[0].recording, units="g", gravity=True)
+    with pytest.warns(RecordingWarning, match="looks like g with gravity included"):
+        read_recording(path, units="m/s2", gravity_included=False)
+    with pytest.warns(RecordingWarning, match="gravity included"):
+        read_recording(path, units="g", gravity_included=False)
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rec = read_recording(path, units="g", gravity_included=True)
+    np.testing.assert_allclose(
+        rec.sensors["axle_acceleration"],
+        passes[0].recording.sensors["axle_acceleration"],
+        atol=1e-12,
+    )
+
+
+def test_lowpass_is_zero_phase():
+    dt = 0.002
+    t = np.arange(0, 4, dt)
+    slow, fast = np.sin(2 * np.pi * 2 * t), np.sin(2 * np.pi * 150 * t)
+    y = lowpass(slow + fast, dt=dt, cutoff_hz=30.0)
+    mid = slice(500, -500)
+    assert np.max(np.abs(y[mid] - slow[mid])) < 1e-3  # no phase shift, fast part gone
+    with pytest.raises(ValueError, match="Nyquist"):
+        lowpass(slow, dt=dt, cutoff_hz=300.0)
+
+
+def test_invert_command(simulated, tmp_path, capsys):
+    _, passes, _ = simulated
+    _write_csv(tmp_path / "p.csv", passes[0].recording, units="g", gravity=True)
+    out = tmp_path / "ap.nc"
+    code = main(
+        [
+            "invert",
+            str(tmp_path / "p.csv"),
+            "--units",
+            "g",
+            "--gravity-included",
+            "--bridge-start",
+            "0",
+            "--span",
+            "10",
+            "-o",
+            str(out),
+        ]
+    )
+    assert code == 0, capsys.readouterr().err
+    with xr.open_dataset(out) as ds:
+        np.testing.assert_allclose(
+            ds.apparent_profile.values, passes[0].profile.ap, atol=1e-12
+        )
+        assert float(ds.x[0]) == pytest.approx(-40.0, abs=0.05)
+
+
+# -- bad input: exit 2, one line naming the file and column or key, nothing written --
+
+
+def _good(tmp_path, simulated):
+    _, passes, _ = simulated
+    files = []
+    for i, p in enumerate(passes[:2]):
+        files.append(f"p{i}.csv")
+        _write_csv(
+            tmp_path / files[-1], p.recording, units="m/s2", gravity=False, step=4
+        )
+    return _manifest(files)
+
+
+def _edit_csv(path, fn):
+    lines = path.read_text().splitlines()
+    path.write_text("\n".join(fn(lines)) + "\n")
+
+
+def _set(lines, row, col, value):
+    cells = lines[row].split(",")
+    cells[col] = value
+    lines[row] = ",".join(cells)
+    return lines
+
+
+BAD = {
+    "missing column": (
+        lambda p: _edit_csv(
+            p,
+            lambda ls: [ls[0], ls[1].replace("axle_acceleration", "axle_acc")] + ls[2:],
+        ),
+        None,
+        "missing column.*axle_acceleration",
+    ),
+    "NaN": (
+        lambda p: _edit_csv(p, lambda ls: _set(ls, 50, 1, "nan")),
+        None,
+        "line .*body_acceleration is NaN or inf",
+    ),
+    "inf": (
+        lambda p: _edit_csv(p, lambda ls: _set(ls, 50, 2, "inf")),
+        None,
+        "axle_acceleration is NaN or inf",
+    ),
+    "non-monotonic time": (
+        lambda p: _edit_csv(p, lambda ls: _set(ls, 50, 0, "0.0")),
+        None,
+        "time_s must be strictly increasing",
+    ),
+    "non-uniform time": (
+        lambda p: _edit_csv(p, lambda ls: ls[:50] + ls[51:]),
+        None,
+        "time_s is not uniform",
+    ),
+    "position short of the bridge": (
+        None,
+        lambda d: d["passes"][0].update(bridge_start=5.0),
+        "does not cover|not the bridge",
+    ),
+    "missing pass file": (
+        None,
+        lambda d: d["passes"][0].update(file="nope.csv"),
+        "nope.csv: no such pass file",
+    ),
+    "unknown reference": (
+        None,
+        lambda d: d.update(reference="2025-01"),
+        "reference '2025-01'",
+    ),
+    "unknown key": (
+        None,
+        lambda d: d["signals"].update(unit="g"),
+        "unknown key signals.unit",
+    ),
+    "wrong type": (
+        None,
+        lambda d: d.update(processing={"skip_s": "half"}),
+        "processing.skip_s must be a number",
+    ),
+    "pass key wrong type": (
+        None,
+        lambda d: d["passes"][1].update(bridge_start=[1]),
+        r"passes\[1\].bridge_start",
+    ),
+    "undeclared units": (
+        None,
+        lambda d: d["signals"].pop("units"),
+        "units of the accelerations are not declared",
+    ),
+    "unknown units": (
+        None,
+        lambda d: d["signals"].update(units="mg"),
+        "signals.units must be one of m/s2, g",
+    ),
+    "unknown alignment": (
+        None,
+        lambda d: d.update(alignment={"method": "xcorr"}),
+        "alignment.method",
+    ),
+    "unknown top-level key": (
+        None,
+        lambda d: d.update(passes_dir="x"),
+        "unknown key passes_dir",
+    ),
+    "state as mapping": (
+        None,
+        lambda d: d["passes"][0].update(state={"a": 1}),
+        r"passes\[0\].state",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD))
+def test_bad_input_exits_2_and_writes_nothing(simulated, tmp_path, capsys, case):
+    d = _good(tmp_path, simulated)
+    edit_file, edit_manifest, match = BAD[case]
+    if edit_file:
+        edit_file(tmp_path / "p0.csv")
+    if edit_manifest:
+        edit_manifest(d)
+    capsys.readouterr()
+    code, out = _run_campaign(tmp_path, d)
+    err = capsys.readouterr().err
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1, err
+    assert err.startswith("bdpd: error:")
+    import re
+
+    assert re.search(match, err), err
+    assert not out.exists()
+    if edit_file:
+        assert "p0.csv" in err
+
+
+def test_dates_stay_strings(simulated, tmp_path, capsys):
+    d = _good(tmp_path, simulated)
+    d["passes"][1]["state"] = "2026-06-01"
+    (tmp_path / "manifest.yaml").write_text(
+        yaml.safe_dump(d).replace("'2026-06-01'", "2026-06-01")
+    )
+    m = C.load_manifest(tmp_path / "manifest.yaml")
+    assert m.states == ("baseline", "2026-06-01")
+
+
+def test_p_value_and_threshold_agree():
+    sims = np.arange(1.0, 100.0)  # N = 99
+    thr = C.threshold_of(sims, 0.05)  # m = 5: the 5th largest
+    assert thr == 95.0
+    for obs in (94.5, 95.0, 95.5, 120.0):
+        assert (C.p_value(obs, sims) <= 0.05) == (obs > thr)
+    assert C.p_value(1000.0, sims) == pytest.approx(1 / 100)
+    assert math.isclose(C.p_value(0.0, sims), 1.0)
+    with pytest.raises(ValueError, match="too few"):
+        C.threshold_of(np.arange(10.0), 0.05)
