@@ -35,7 +35,7 @@ Manifest keys (:data:`KEYS`; paths relative to the manifest)::
     vehicle: vehicle.yaml            # vehicle file, or inline properties (without
                                      # model: a quarter car); default: the paper's car
     signals: {units: g, gravity_included: true, gravity: 9.80665, lowpass_hz: null}
-    processing: {drift_removal: approach, degree: 2, skip_s: 0.5}
+    processing: {drift_removal: approach, degree: 2, skip_s: 1.0}
     alignment: {method: none}        # registration hook (only none today)
     reference: baseline              # default: the first pass's state
     damage_at: 7.0                   # suspected damage position [m] (optional)
@@ -49,6 +49,11 @@ Manifest keys (:data:`KEYS`; paths relative to the manifest)::
 ``bridge_start`` is the position (``position_m``; without that column: metres
 travelled since the first sample) where the first axle reaches the bridge; required
 for CSV, default 0 for netCDF passes (their ``x`` is from the bridge start).
+``processing.skip_s`` defaults to 1.0 s (issue 13 suggested 0.5 s): the paper's
+quarter car's suspension transient decays with tau = 1/(zeta omega) = 0.13 s, and
+a pass entering the record 0.4 s after starting from rest left 31.8 um (10 % of a
+20 % crack's 313 um peak) after a 0.5 s skip, 0.56 um (0.18 %) after 1.0 s
+(tests/test_campaign.py). Record at least ~2 s of approach.
 ``speed`` [m/s] only where the file has neither ``position_m`` nor ``speed_mps``.
 States are always strings (YAML would read 2026-06-01 as a date).
 """
@@ -103,7 +108,7 @@ _SECTIONS = {
     "processing": {
         "drift_removal": ("approach", "one of approach, none"),
         "degree": (2, "a whole number 0-4"),
-        "skip_s": (0.5, "a number >= 0 [s]"),
+        "skip_s": (1.0, "a number >= 0 [s]"),
     },
     "alignment": {"method": ("none", "none")},
     "calibration": {

@@ -53,7 +53,7 @@ def manifest_dict(files, bridge_starts) -> dict:
             "gravity": STANDARD_GRAVITY,
             "lowpass_hz": None,
         },
-        "processing": {"drift_removal": "approach", "degree": 2, "skip_s": 0.5},
+        "processing": {"drift_removal": "approach", "degree": 2, "skip_s": 1.0},
         "alignment": {"method": "none"},
         "reference": "baseline",
         "damage_at": 7.0,

@@ -1,0 +1,191 @@
+"""Campaign analysis: drift removal against the true-initial-state inversion, and
+the calibration's p-values (uniform for healthy campaigns; small for the example's
+crack). The 200-campaign KS test is expensive: set BDPD_CAMPAIGN_KS=1 (.ci/run)."""
+
+import os
+
+import numpy as np
+import pytest
+import scipy.stats
+
+from bdpd import campaign as C
+from bdpd import scenario as sc
+from bdpd.difference import bdpd, common_grid
+from bdpd.measurement import measure_pass
+from bdpd.recording import Recording
+
+APPROACH = 60.0  # recorded approach [m]
+SKIP = 1.0  # s (the default): the suspension transient (tau = 0.13 s) decays
+
+
+def _manifest(**processing):
+    return C.manifest_from_dict(
+        {
+            "name": "t",
+            "bridge": {"span": 10.0},
+            "processing": processing,
+            "passes": [
+                {"file": "a.csv", "state": "baseline", "bridge_start": 0.0},
+                {"file": "b.csv", "state": "later", "bridge_start": 0.0},
+            ],
+        }
+    )
+
+
+@pytest.fixture(scope="module")
+def two_passes():
+    """Baseline and 20 %-cracked pass from rest 35 m and 10 m before the recorded
+    stretch, with accelerometer biases of a few mg: the cropped records and the
+    true-initial-state APs."""
+    carpet = sc.scenario_carpet(
+        sc.resolve({"road": {"approach": APPROACH + 40}}), seed=3
+    )
+    cache = sc.ModelCache()
+    out = []
+    for lead, damaged, bias in (
+        (35.0, False, (0.03, -0.02)),
+        (10.0, True, (-0.04, 0.05)),
+    ):
+        s = sc.resolve(
+            {
+                "road": {"approach": APPROACH + lead, "exit": 1.0},
+                "measurement": {"dt": 0.002},
+                "damage": {"depth": 0.2 if damaged else 0.0},
+            }
+        )
+        res = cache.forward(
+            s,
+            damaged=damaged,
+            y=sc.wheel_position(s, "baseline"),
+            carpet=carpet,
+            vehicle=sc.vehicles(s)[0],
+        )
+        true_ap = measure_pass(res, dt=0.002, initial_conditions="true").ap
+        keep = res.x >= -APPROACH
+        rec = Recording(
+            path="sim",
+            time=res.time[keep] - res.time[keep][0],
+            dt=0.002,
+            sensors={
+                "body_acceleration": res.body_acceleration[keep] + bias[0],
+                "axle_acceleration": res.axle_acceleration[keep] + bias[1],
+            },
+            position=res.x[keep],
+            speed=None,
+        )
+        out.append((rec, res.x, true_ap))
+    return out
+
+
+def test_drift_removal_recovers_the_true_initial_state_bdpd(two_passes):
+    grid = common_grid(10.0)
+    truth = bdpd(
+        two_passes[0][1],
+        two_passes[0][2],
+        two_passes[1][1],
+        two_passes[1][2],
+        grid=grid,
+    )
+    peak = np.max(np.abs(truth))
+    got = {}
+    for method in ("approach", "none"):
+        m = _manifest(drift_removal=method, skip_s=SKIP)
+        passes = [
+            C._pass(n, st, rec, rec.position, m)
+            for n, st, (rec, _, _) in zip(
+                "ab", ("baseline", "later"), two_passes, strict=True
+            )
+        ]
+        got[method] = C.analyse_passes(passes, m).bdpd[1]
+    res = np.max(np.abs(got["approach"] - truth))
+    res_none = np.max(np.abs(got["none"] - truth))
+    print(
+        f"true BDPD peak {peak * 1e6:.1f} um; residual with drift removal {res * 1e6:.2f} um ({100 * res / peak:.2f} %), without {res_none * 1e6:.0f} um"
+    )
+    assert peak > 2e-4
+    assert res <= 0.05 * peak
+    assert res_none > 0.5 * peak
+
+
+def test_drift_removal_is_never_fitted_on_the_span(two_passes):
+    """Changing the AP on the span leaves the fitted drift unchanged."""
+    m = _manifest(drift_removal="approach")
+    passes = [
+        C._pass(n, st, rec, rec.position, m)
+        for n, st, (rec, _, _) in zip(
+            "ab", ("baseline", "later"), two_passes, strict=True
+        )
+    ]
+    (_, d1) = C.drift_correct(passes, 0, m.processing)[1]
+    p = passes[1]
+    ap = p.profile.ap.copy()
+    ap[p.profile.x >= 0] += 1e-3
+    bumped = C.Pass(
+        p.name,
+        p.state,
+        C.RecordedProfile(
+            p.profile.time, p.profile.x, ap, p.profile.names, p.profile.offsets
+        ),
+        p.recording,
+    )
+    (_, d2) = C.drift_correct([passes[0], bumped], 0, m.processing)[1]
+    np.testing.assert_array_equal(d1, d2)
+
+
+def _small_manifest(wander):
+    return C.manifest_from_dict(
+        {
+            "name": "ks",
+            "bridge": {"span": 10.0, "modes": 5, "elements": 20},
+            "calibration": {
+                "wander_sigma": wander,
+                "snr_db": 60.0,
+                "lead_in": 15.0,
+                "seed": 7,
+            },
+            "passes": [
+                {"file": f"{i}.csv", "state": s, "bridge_start": 0.0}
+                for i, s in enumerate(("a", "a", "b", "b"))
+            ],
+        }
+    )
+
+
+@pytest.mark.skipif(
+    os.environ.get("BDPD_CAMPAIGN_KS") != "1",
+    reason="expensive (~minutes): BDPD_CAMPAIGN_KS=1, run by .ci/run",
+)
+def test_healthy_p_values_are_uniform():
+    """200 healthy campaigns from the example's process (own lead-ins, biases) get
+    p-values against 99 calibration campaigns that a KS test does not reject at 1 %."""
+    m = _small_manifest(0.002)
+    rng = np.random.default_rng(5)
+    plans = [
+        C.PassPlan(s, float(v), 0.004, -40.0, 12.0)
+        for s, v in zip("aabb", rng.uniform(24, 26, 4), strict=True)
+    ]
+    cache = sc.ModelCache(max_size=8)
+    observed = []
+    for ss in np.random.SeedSequence(99).spawn(200):
+        r = np.random.default_rng(ss.spawn(1)[0])
+        ps = C.simulate_campaign(
+            m,
+            plans,
+            seed=ss,
+            cache=cache,
+            bias=r.uniform(-0.05, 0.05, (4, 2)),
+            lead_ins=r.uniform(10, 40, 4),
+        )
+        observed.append(ps)
+    first = C.analyse_passes(observed[0], m)
+    cal = C.calibrate(m, first, observed[0], 99)
+    p = [
+        C.p_value(
+            float(C.analyse_passes(ps, m).indicators["bdpd_peak"][1]),
+            cal.simulated[:, 1],
+        )
+        for ps in observed
+    ]
+    ks = scipy.stats.kstest(p, "uniform")
+    print(f"KS over 200 healthy campaigns: D = {ks.statistic:.3f}, p = {ks.pvalue:.3f}")
+    assert ks.pvalue > 0.01
