@@ -61,6 +61,7 @@ States are always strings (YAML would read 2026-06-01 as a date).
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 import re
 from collections.abc import Mapping
@@ -476,28 +477,44 @@ def _ref_at(ref: RecordedProfile, c: int, xq: np.ndarray, *, skip_s: float):
 
 
 def drift_correct(passes: list[Pass], ref_index: int, processing: Mapping):
-    """(corrected AP, drift) of every pass, (N, contacts) each (:mod:`bdpd.drift`)."""
-    ref = passes[ref_index].profile
-    out = []
-    for i, p in enumerate(passes):
-        ap = p.profile.ap2d
-        if processing["drift_removal"] == "none" or i == ref_index:
-            out.append((ap, np.zeros_like(ap)))
-            continue
-        xc = p.profile.contact_x
-        refv = np.zeros_like(ap)
-        fit = approach_mask(p.profile.time, xc, skip_s=processing["skip_s"])
-        for c in range(ap.shape[1]):
-            refv[:, c], valid = _ref_at(ref, c, xc[:, c], skip_s=processing["skip_s"])
-            fit[:, c] &= valid
+    """(corrected AP, drift) of every pass, (N, contacts) each (:mod:`bdpd.drift`).
+
+    The reference pass is first levelled: a polynomial of the same degree in its
+    time, fitted to its own AP over its approach (after ``skip_s``), is removed, so
+    that the APs do not carry the reference's own drift (metres over a long record
+    with a bias of a few mg). The road's longest wavelengths cannot be told from
+    drift and go with it; the BDPD does not change (every pass, fitted to the
+    levelled reference, moves by the same polynomial). Every other pass is then
+    fitted to the levelled reference on its approach, never on the span.
+    """
+    if processing["drift_removal"] == "none":
+        return [(p.profile.ap2d, np.zeros_like(p.profile.ap2d)) for p in passes]
+    skip, degree = processing["skip_s"], processing["degree"]
+
+    def fitted(p, reference_values, fit):
         try:
-            out.append(
-                remove_drift(
-                    p.profile.time, ap, refv, fit=fit, degree=processing["degree"]
-                )
+            return remove_drift(
+                p.profile.time, p.profile.ap2d, reference_values, fit=fit, degree=degree
             )
         except ValueError as err:
             raise ValueError(f"{p.recording.path}: {err}") from None
+
+    r = passes[ref_index]
+    ref_fit = approach_mask(r.profile.time, r.profile.contact_x, skip_s=skip)
+    ref_ap, ref_drift = fitted(r, np.zeros_like(r.profile.ap2d), ref_fit)
+    ref = dataclasses.replace(r.profile, ap=ref_ap)
+    out = []
+    for i, p in enumerate(passes):
+        if i == ref_index:
+            out.append((ref_ap, ref_drift))
+            continue
+        xc = p.profile.contact_x
+        refv = np.zeros_like(p.profile.ap2d)
+        fit = approach_mask(p.profile.time, xc, skip_s=skip)
+        for c in range(refv.shape[1]):
+            refv[:, c], valid = _ref_at(ref, c, xc[:, c], skip_s=skip)
+            fit[:, c] &= valid
+        out.append(fitted(p, refv, fit))
     return out
 
 

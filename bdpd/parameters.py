@@ -496,6 +496,22 @@ WORKFLOW: tuple[Param, ...] = (
         kind="integer",
         low=1,
     ),
+    Param(
+        "campaign",
+        None,
+        "Manifest (YAML) of a campaign of recorded passes for the target `campaign` "
+        "(--config campaign=path/manifest.yaml; README 'Analysing measured passes').",
+        kind="text",
+        nullable=True,
+        null_means="no campaign",
+    ),
+    Param(
+        "campaign_calibrate",
+        99,
+        "Simulated healthy campaigns of the target `campaign` (thresholds, p-values).",
+        kind="integer",
+        low=1,
+    ),
 )
 """Top-level keys of the workflow config besides ``defaults`` and ``studies``."""
 

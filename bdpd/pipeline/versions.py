@@ -25,7 +25,7 @@ import bdpd
 
 PARTS = ("core", "figure_data", "drawing")
 
-DRAWING_CODE = ("plots.py", "figures/draw/", "figures/__main__.py")
+DRAWING_CODE = ("plots.py", "campaign_plots.py", "figures/draw/", "figures/__main__.py")
 """Paths (relative to the ``bdpd`` package; a trailing ``/`` means a whole folder) of
 the drawing code: the study plots and the drawing of the paper figures."""
 

@@ -22,6 +22,16 @@ properties:
     type: integer
     minimum: 1
     default: 128
+  campaign:
+    description: Manifest (YAML) of a campaign of recorded passes for the target `campaign`
+      (--config campaign=path/manifest.yaml; README 'Analysing measured passes').
+    type: string
+    default: null
+  campaign_calibrate:
+    description: Simulated healthy campaigns of the target `campaign` (thresholds, p-values).
+    type: integer
+    minimum: 1
+    default: 99
   defaults:
     description: The default scenario; studies override any of its keys.
     type: object
