@@ -776,6 +776,18 @@ def p_value(observed: float, simulated: np.ndarray) -> float:
     return float((np.sum(simulated >= observed) + 1) / (simulated.size + 1))
 
 
+def check_calibration(m: Manifest, n: int) -> int:
+    """Refuse, before any work, a calibration that cannot be run; returns ``n``."""
+    n = _checks.positive_int("--calibrate", n)
+    if not isinstance(m.vehicle, QuarterCar):
+        raise ValueError(
+            "--calibrate supports the quarter car only (the simulated campaigns of a "
+            "multi-axle vehicle are not implemented)"
+        )
+    threshold_of(np.zeros(n), m.calibration["false_alarm_rate"])
+    return n
+
+
 def calibrate(
     m: Manifest, result: CampaignResult, passes: list[Pass], n: int, *, log=None
 ) -> Calibration:
@@ -789,7 +801,7 @@ def calibrate(
     """
     from bdpd import scenario
 
-    n = _checks.positive_int("--calibrate", n)
+    n = check_calibration(m, n)
     cal = m.calibration
     alpha = cal["false_alarm_rate"]
     threshold_of(np.zeros(n), alpha)  # refuse too few campaigns before any work

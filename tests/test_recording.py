@@ -333,3 +333,90 @@ def test_p_value_and_threshold_agree():
     assert math.isclose(C.p_value(0.0, sims), 1.0)
     with pytest.raises(ValueError, match="too few"):
         C.threshold_of(np.arange(10.0), 0.05)
+
+
+# -- multi-axle: body_acceleration_K / axle_acceleration_K and netCDF passes --------
+
+
+def test_half_car_campaign_matches_bdpd_diff(tmp_path, capsys):
+    """Half-car passes from `bdpd simulate` (smooth road: the true initial state is
+    zero) as netCDF and as CSV with _K columns: the campaign's per-axle BDPD equals
+    `bdpd diff`'s to 1e-12 m."""
+    from bdpd.vehicle import vehicle_file
+
+    veh = str(vehicle_file("half_car"))
+    common = ["--vehicle", veh, "--approach", "20", "--exit", "8", "--dt", "0.002"]
+    assert main(["simulate", *common, "-o", str(tmp_path / "h.nc")]) == 0
+    assert (
+        main(["simulate", *common, "--damage", "0.2", "-o", str(tmp_path / "d.nc")])
+        == 0
+    )
+    assert (
+        main(
+            [
+                "diff",
+                str(tmp_path / "h.nc"),
+                str(tmp_path / "d.nc"),
+                "-o",
+                str(tmp_path / "b.nc"),
+            ]
+        )
+        == 0
+    )
+    with xr.open_dataset(tmp_path / "d.nc") as ds:  # the damaged pass as a logger CSV
+        sens = [str(s) for s in ds.sensor.values]
+        cols = {"time_s": ds.time.values, "position_m": ds.x.values + 20.0}
+        for k in (1, 2):
+            cols[f"body_acceleration_{k}"] = (
+                ds.sensor_acceleration.values[:, sens.index(f"body_above_axle{k}")]
+                + STANDARD_GRAVITY
+            ) / STANDARD_GRAVITY
+            cols[f"axle_acceleration_{k}"] = (
+                ds.sensor_acceleration.values[:, sens.index(f"axle{k}")]
+                + STANDARD_GRAVITY
+            ) / STANDARD_GRAVITY
+    with open(tmp_path / "d.csv", "w") as fh:
+        fh.write(",".join(cols) + "\n")
+        for row in zip(*cols.values(), strict=True):
+            fh.write(",".join(repr(float(v)) for v in row) + "\n")
+    d = {
+        "name": "half",
+        "bridge": {"span": 10.0},
+        "vehicle": veh,
+        "signals": {"units": "g", "gravity_included": True},
+        "processing": {"drift_removal": "none"},
+        "passes": [
+            {"file": "h.nc", "state": "baseline"},
+            {"file": "d.csv", "state": "cracked", "bridge_start": 20.0},
+        ],
+    }
+    capsys.readouterr()
+    code, out = _run_campaign(tmp_path, d)
+    assert code == 0, capsys.readouterr().err
+    with xr.open_dataset(out) as c, xr.open_dataset(tmp_path / "b.nc") as b:
+        assert c.apparent_profile.dims == ("pass", "x_road", "axle")
+        assert list(c.axle.values) == ["axle1", "axle2"]
+        np.testing.assert_allclose(
+            c.bdpd_axle.values[1], b.bdpd.values, rtol=0, atol=1e-12
+        )
+        np.testing.assert_allclose(
+            c.bdpd.values[1], b.bdpd_mean.values, rtol=0, atol=1e-12
+        )
+        assert float(c.bdpd_peak[1]) > 1e-4
+    # calibration of a multi-axle campaign is refused, naming what is missing
+    out.unlink()
+    code, out = _run_campaign(tmp_path, d, "--calibrate", "19")
+    assert (
+        code == 2 and "quarter car only" in capsys.readouterr().err and not out.exists()
+    )
+
+
+def test_too_few_calibration_campaigns_refused_before_any_work(
+    simulated, tmp_path, capsys
+):
+    d = _good(tmp_path, simulated)
+    capsys.readouterr()
+    code, out = _run_campaign(tmp_path, d, "--calibrate", "10")
+    err = capsys.readouterr().err
+    assert code == 2 and "too few" in err and "need at least 19" in err
+    assert not out.exists()

@@ -201,6 +201,8 @@ def cmd_campaign(args) -> int:
     from bdpd import campaign
 
     m = campaign.load_manifest(args.manifest)
+    if args.calibrate is not None:
+        campaign.check_calibration(m, args.calibrate)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         passes = campaign.read_passes(m)
