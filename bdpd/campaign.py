@@ -698,7 +698,7 @@ def simulate_campaign(
         -p.start + li for p, li in zip(plans, lead, strict=True)
     )
     s_road["road"]["exit"] = max(0.0, longest.end - m.span) + RUN_OUT
-    carpet = scenario.scenario_carpet(s_road, seed=road_ss)
+    carpet, y_nominal = _carpet(s_road, cal["wander_sigma"], seed=road_ss)
     q = sample_multipliers(1, sd=cal["truck_sd"], seed=truck_ss)
     truth = m.vehicle.scaled(**multiplier_dicts(q)[0])
     out = []
@@ -708,17 +708,16 @@ def simulate_campaign(
         if damaged:
             s = scenario.resolve({**s, "damage": {**s["damage"], **dict(damage or {})}})
         wander_ss, noise_ss = pss.spawn(2)
-        s["wander"]["baseline"] = float(
+        wander = (
             cal["wander_sigma"] * np.random.default_rng(wander_ss).standard_normal()
         )
         s["measurement"]["snr_db"] = None
-        res = cache.forward(
-            s,
-            damaged=damaged,
-            y=scenario.wheel_position(s, "baseline"),
-            carpet=carpet,
-            vehicle=truth,
-        )
+        if y_nominal is None:  # a plate: the wheel's place on the deck matters
+            s["wander"]["baseline"] = float(wander)
+            y = scenario.wheel_position(s, "baseline")
+        else:
+            y = float(np.clip(y_nominal + wander, carpet.y[0], carpet.y[-1]))
+        res = cache.forward(s, damaged=damaged, y=y, carpet=carpet, vehicle=truth)
         keep = (res.x >= plan.start - 1e-9) & (res.x <= max(plan.end, m.span) + 1e-9)
         b = np.broadcast_to(np.asarray(bias, dtype=float), (len(plans), 2))[i]
         acc = (
@@ -740,6 +739,41 @@ def simulate_campaign(
         )
         out.append(_pass(f"sim{i + 1}", plan.state, rec, res.x[keep], m))
     return out
+
+
+STRIP_SIGMAS = 6.0
+"""Half-width of the simulated road strip in wander standard deviations."""
+
+
+def _carpet(s: Mapping, wander_sigma: float, *, seed):
+    """(road carpet, nominal wheel position y) of a simulated campaign.
+
+    On a beam only the road under the wheel matters, and an isotropic random road is
+    homogeneous across the lane: the carpet is drawn over a strip of +-
+    :data:`STRIP_SIGMAS` wander sigmas (at least 0.1 m) around the wheel path, with
+    the same joint law of its tracks as the full lane's, at a fraction of the cost
+    (the carpet's per-frequency Cholesky factor grows with the cube of its tracks).
+    A plate deck gets the whole lane and the scenario's wheel position (y None).
+    """
+    from bdpd import scenario
+    from bdpd.road import iso8608_carpet
+
+    if s["bridge"]["model"] == "plate":
+        return scenario.scenario_carpet(s, seed=seed), None
+    r = s["road"]
+    half = max(0.1, STRIP_SIGMAS * wander_sigma)
+    width = 2 * r["spacing"] * math.ceil(half / r["spacing"])
+    carpet = iso8608_carpet(
+        -r["approach"] - 1.0,
+        scenario.bridge_length(s) + r["exit"] + 1.0,
+        lane_width=width,
+        road_class=r["class"],
+        gd_n0=r["gd_n0"],
+        spacing=r["spacing"],
+        coherence=r["carpet"],
+        seed=seed,
+    )
+    return carpet, 0.5 * width
 
 
 @dataclass(frozen=True, eq=False)
