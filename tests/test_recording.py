@@ -420,3 +420,66 @@ def test_too_few_calibration_campaigns_refused_before_any_work(
     err = capsys.readouterr().err
     assert code == 2 and "too few" in err and "need at least 19" in err
     assert not out.exists()
+
+
+def test_accelerating_pass_maps_time_to_position(tmp_path, capsys):
+    """A pass accelerating at 1.5 m/s2 (position_m from the odometer) against one at
+    constant speed: the CSV round trip gives the in-memory BDPD to 1e-9 m."""
+    from bdpd import scenario as sc
+    from bdpd.recording import Recording
+
+    carpet = sc.scenario_carpet(
+        sc.resolve({"road": {"approach": 70.0, "exit": 5.0}}), seed=4
+    )
+    cache = sc.ModelCache()
+    recs = []
+    for acc, damaged in ((0.0, False), (1.5, True)):
+        s = sc.resolve(
+            {
+                "road": {"approach": 60.0, "exit": 2.0},
+                "vehicle": {"acceleration": acc},
+                "measurement": {"dt": 0.002},
+                "damage": {"depth": 0.2 if damaged else 0.0},
+            }
+        )
+        res = cache.forward(
+            s,
+            damaged=damaged,
+            y=sc.wheel_position(s, "baseline"),
+            carpet=carpet,
+            vehicle=sc.vehicles(s)[0],
+        )
+        recs.append(
+            Recording(
+                path="sim",
+                time=res.time,
+                dt=0.002,
+                sensors={
+                    "body_acceleration": res.body_acceleration,
+                    "axle_acceleration": res.axle_acceleration,
+                },
+                position=res.x + 60.0,
+                speed=None,
+            )
+        )
+    assert np.ptp(np.diff(recs[1].position)) > 1e-3  # it really accelerates
+    d = _manifest(["c.csv", "a.csv"], units="g", gravity=True)
+    d["passes"] = [
+        {"file": "c.csv", "state": "baseline", "bridge_start": 60.0},
+        {"file": "a.csv", "state": "later", "bridge_start": 60.0},
+    ]
+    m = C.manifest_from_dict(d)
+    memory = C.analyse_passes(
+        [
+            C._pass(n, st, r, r.position - 60.0, m)
+            for n, st, r in zip(("c", "a"), ("baseline", "later"), recs, strict=True)
+        ],
+        m,
+    )
+    for name, r in zip(("c.csv", "a.csv"), recs, strict=True):
+        _write_csv(tmp_path / name, r, units="g", gravity=True)
+    code, out = _run_campaign(tmp_path, d)
+    assert code == 0, capsys.readouterr().err
+    with xr.open_dataset(out) as ds:
+        np.testing.assert_allclose(ds.bdpd.values, memory.bdpd, rtol=0, atol=1e-9)
+        assert float(ds.bdpd_peak[1]) > 1e-4
