@@ -189,3 +189,50 @@ def test_healthy_p_values_are_uniform():
     ks = scipy.stats.kstest(p, "uniform")
     print(f"KS over 200 healthy campaigns: D = {ks.statistic:.3f}, p = {ks.pvalue:.3f}")
     assert ks.pvalue > 0.01
+
+
+@pytest.mark.skipif(
+    os.environ.get("BDPD_CAMPAIGN_KS") != "1",
+    reason="expensive (~minutes): BDPD_CAMPAIGN_KS=1, run by .ci/run",
+)
+@pytest.mark.parametrize("healthy", [False, True])
+def test_example_campaign_end_to_end(tmp_path, capsys, healthy):
+    """examples/make_example_campaign.py -> bdpd campaign --calibrate 99: the crack's
+    p-value is small, the healthy repeat's is not (README numbers)."""
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from bdpd.cli import main
+
+    script = Path(__file__).parents[1] / "examples" / "make_example_campaign.py"
+    subprocess.run(
+        [
+            sys.executable,
+            str(script),
+            str(tmp_path / "ex"),
+            *(["--healthy"] if healthy else []),
+        ],
+        check=True,
+    )
+    capsys.readouterr()
+    assert (
+        main(
+            [
+                "campaign",
+                str(tmp_path / "ex" / "manifest.yaml"),
+                "-o",
+                str(tmp_path / "c.nc"),
+                "--calibrate",
+                "99",
+            ]
+        )
+        == 0
+    )
+    later = json.loads(capsys.readouterr().out)["states"]["2026-12"]
+    print(later)
+    if healthy:
+        assert later["p_value"] > 0.05 and later["bdpd_peak"] < later["threshold"]
+    else:
+        assert later["p_value"] <= 0.02 and later["bdpd_peak"] > later["threshold"]
