@@ -41,7 +41,7 @@ Manifest keys (:data:`KEYS`; paths relative to the manifest)::
     damage_at: 7.0                   # suspected damage position [m] (optional)
     calibration: {statistic: bdpd_peak, false_alarm_rate: 0.05, road_class: A,
                   road_spacing: 0.05, wander_sigma: 0.25, snr_db: 60,
-                  truck_sd: 0.0, lead_in: 20.0, seed: 1}
+                  truck_sd: 0.0, lead_in: null, seed: 1}
     passes:
       - {file: p01.csv, state: baseline, bridge_start: 100.0}
       - {file: p02.csv, state: 2026-12, bridge_start: 98.7, speed: 24.6}
@@ -120,7 +120,7 @@ _SECTIONS = {
         "wander_sigma": (0.25, "a number >= 0 [m]"),
         "snr_db": (60.0, "null or a number [dB]"),
         "truck_sd": (0.0, "a number >= 0"),
-        "lead_in": (20.0, "a number >= 0 [m]"),
+        "lead_in": (None, "null (auto) or a number >= 0 [m]"),
         "seed": (1, "a whole number >= 0"),
     },
 }
@@ -309,7 +309,7 @@ def manifest_from_dict(d: Mapping, *, base: Path | None = None) -> Manifest:
     )
     cal["snr_db"] = _number("calibration.snr_db", cal["snr_db"], none=True)
     cal["truck_sd"] = _number("calibration.truck_sd", cal["truck_sd"], low=0.0)
-    cal["lead_in"] = _number("calibration.lead_in", cal["lead_in"], low=0.0)
+    cal["lead_in"] = _number("calibration.lead_in", cal["lead_in"], low=0.0, none=True)
     seed = cal["seed"]
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise _bad("calibration.seed", seed, "a whole number >= 0")
@@ -619,6 +619,40 @@ def plan_of(passes: list[Pass]) -> list[PassPlan]:
     return out
 
 
+SETTLING = 5.0
+"""Time constants of the vehicle's slowest mode in the automatic lead-in."""
+
+
+def settling_time(vehicle) -> float:
+    """Time constant [s] of the slowest free mode of the vehicle on rigid ground.
+
+    ``1 / min |Re(lambda)|`` over the eigenvalues of ``M u'' + (C + T' ct T) u' +
+    (K + T' kt T) u = 0`` (the tyres on the ground). The paper's quarter car: the body
+    bounce, 0.71 Hz, damping ratio ~0.05, tau ~ 4.5 s.
+    """
+    from bdpd.vehicle import as_linear
+
+    lin = as_linear(vehicle)
+    t = lin.tyre_map
+    k = lin.stiffness + t.T @ np.diag(lin.tyre_stiffness) @ t
+    c = lin.damping + t.T @ np.diag(lin.tyre_damping) @ t
+    n = lin.dofs
+    minv = np.linalg.inv(lin.mass)
+    a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ k, -minv @ c]])
+    return float(1.0 / np.min(np.abs(np.linalg.eigvals(a).real)))
+
+
+def settling_distance(vehicle, speed: float) -> float:
+    """Lead-in [m] after which a vehicle started from rest has forgotten it:
+    :data:`SETTLING` time constants (:func:`settling_time`) at ``speed`` [m s-1].
+
+    A truck arriving at a bridge has been driving for a long time: its state at the
+    start of a recording is its steady response to the road, which a simulation
+    started from rest reaches after this distance.
+    """
+    return SETTLING * settling_time(vehicle) * float(speed)
+
+
 def simulated_scenario(m: Manifest, plan: PassPlan, *, lead_in: float) -> dict:
     """The scenario (:func:`bdpd.scenario.resolve`) of one simulated pass."""
     from bdpd import scenario
@@ -665,7 +699,8 @@ def simulate_campaign(
     One random ISO 8608 road (``calibration.road_class``) for the whole campaign;
     each pass at its plan's speed and sampling, at its own transverse wander
     N(0, ``wander_sigma``), with its own sensor noise (``snr_db``), starting from
-    rest ``lead_in`` metres before the recorded stretch (so it enters it in its own
+    rest ``lead_in`` metres before the recorded stretch (default
+    :func:`settling_distance`: it enters the recorded stretch in its own steady
     state), cropped to the recorded stretch and inverted from zero; the true vehicle
     is the declared one with properties multiplied by N(1, ``truck_sd``) factors
     (one draw per campaign), the inversion uses the declared one. ``bias`` [m s-2]
@@ -688,10 +723,15 @@ def simulate_campaign(
         else seed
     )
     road_ss, truck_ss, *pass_ss = ss.spawn(2 + len(plans))
-    s0 = simulated_scenario(m, plans[0], lead_in=cal["lead_in"])
+    s0 = simulated_scenario(m, plans[0], lead_in=0.0)
     longest = max(plans, key=lambda p: -p.start + p.end)
     s_road = copy.deepcopy(s0)
-    lead = [cal["lead_in"]] * len(plans) if lead_ins is None else list(lead_ins)
+    if lead_ins is not None:
+        lead = list(lead_ins)
+    elif cal["lead_in"] is not None:
+        lead = [cal["lead_in"]] * len(plans)
+    else:
+        lead = [settling_distance(m.vehicle, p.speed) for p in plans]
     if len(lead) != len(plans):
         raise ValueError("lead_ins must give one lead-in per pass")
     s_road["road"]["approach"] = max(

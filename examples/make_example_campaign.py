@@ -10,7 +10,9 @@ The passes are simulated with bdpd (the paper's 10 m bridge and quarter car, an 
 in g *with* gravity (+1 g at rest), a small constant bias per accelerometer and pass
 (up to 5 mg), 60 dB noise, an odometer column ``position_m`` with its own origin per
 pass and a logger clock ``time_s`` that does not start at 0. Each pass starts from
-rest 10-40 m before the recorded stretch, so it enters it in its own state; speeds
+rest 0-30 m further than the truck needs to forget that start (5 time constants of
+its body bounce, ~640 m at 26 m/s) before the recorded stretch, so it enters it in its
+own steady state; speeds
 are 24-26 m/s and each pass has its own transverse wander. The later state
 (``2026-12``) has a 20 % crack at 0.7 L (the paper's damage).
 
@@ -26,6 +28,7 @@ import yaml
 
 from bdpd import campaign
 from bdpd.recording import STANDARD_GRAVITY
+from bdpd.vehicle import QuarterCar
 
 STATES = ("baseline", "2026-12")
 PASSES_PER_STATE = 4
@@ -34,6 +37,7 @@ APPROACH = 60.0  # m of recorded approach
 RUN_OUT = 5.0  # m recorded after the bridge
 DT = 0.002  # 500 Hz
 CRACK = {"depth": 0.2, "at": 0.7}
+QUARTER_CAR = QuarterCar()  # the paper's (manifest_dict writes the same properties)
 
 
 def manifest_dict(files, bridge_starts) -> dict:
@@ -65,7 +69,7 @@ def manifest_dict(files, bridge_starts) -> dict:
             "wander_sigma": WANDER_SIGMA,
             "snr_db": 60.0,
             "truck_sd": 0.0,
-            "lead_in": 20.0,
+            "lead_in": None,
             "seed": 1,
         },
         "passes": [
@@ -96,7 +100,10 @@ def main(argv=None) -> int:
     n = PASSES_PER_STATE * len(STATES)
     states = [s for s in STATES for _ in range(PASSES_PER_STATE)]
     speeds = rng.uniform(24.0, 26.0, n)
-    lead_ins = rng.uniform(10.0, 40.0, n)
+    settle = campaign.settling_distance(
+        QUARTER_CAR, 26.0
+    )  # the truck has forgotten its start
+    lead_ins = settle + rng.uniform(0.0, 30.0, n)
     bias = rng.uniform(-5e-3, 5e-3, (n, 2)) * STANDARD_GRAVITY  # m/s2, up to 5 mg
     odometer = rng.uniform(100.0, 400.0, n)  # position_m where the bridge starts
     clock = rng.uniform(0.0, 600.0, n)  # logger time of the first sample [s]

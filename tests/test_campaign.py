@@ -140,7 +140,6 @@ def _small_manifest(wander):
             "calibration": {
                 "wander_sigma": wander,
                 "snr_db": 60.0,
-                "lead_in": 15.0,
                 "seed": 7,
             },
             "passes": [
@@ -174,7 +173,7 @@ def test_healthy_p_values_are_uniform():
             seed=ss,
             cache=cache,
             bias=r.uniform(-0.05, 0.05, (4, 2)),
-            lead_ins=r.uniform(10, 40, 4),
+            lead_ins=C.settling_distance(m.vehicle, 26.0) + r.uniform(0, 30, 4),
         )
         observed.append(ps)
     first = C.analyse_passes(observed[0], m)
