@@ -498,12 +498,11 @@ WORKFLOW: tuple[Param, ...] = (
     ),
     Param(
         "campaign",
-        None,
+        "",
         "Manifest (YAML) of a campaign of recorded passes for the target `campaign` "
-        "(--config campaign=path/manifest.yaml; README 'Analysing measured passes').",
+        "(--config campaign=path/manifest.yaml; README 'Analysing measured passes'); "
+        "empty: none.",
         kind="text",
-        nullable=True,
-        null_means="no campaign",
     ),
     Param(
         "campaign_calibrate",

@@ -23,10 +23,11 @@ properties:
     minimum: 1
     default: 128
   campaign:
-    description: Manifest (YAML) of a campaign of recorded passes for the target `campaign`
-      (--config campaign=path/manifest.yaml; README 'Analysing measured passes').
+    description: 'Manifest (YAML) of a campaign of recorded passes for the target `campaign`
+      (--config campaign=path/manifest.yaml; README ''Analysing measured passes''); empty:
+      none.'
     type: string
-    default: null
+    default: ''
   campaign_calibrate:
     description: Simulated healthy campaigns of the target `campaign` (thresholds, p-values).
     type: integer
