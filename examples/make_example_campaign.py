@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from bdpd import campaign
+from bdpd import campaign, healthy_campaigns
 from bdpd.recording import STANDARD_GRAVITY
 from bdpd.vehicle import QuarterCar
 
@@ -100,7 +100,7 @@ def main(argv=None) -> int:
     n = PASSES_PER_STATE * len(STATES)
     states = [s for s in STATES for _ in range(PASSES_PER_STATE)]
     speeds = rng.uniform(24.0, 26.0, n)
-    settle = campaign.settling_distance(
+    settle = healthy_campaigns.settling_distance(
         QUARTER_CAR, 26.0
     )  # the truck has forgotten its start
     lead_ins = settle + rng.uniform(0.0, 30.0, n)
@@ -110,10 +110,10 @@ def main(argv=None) -> int:
     files = [f"p{i + 1:02d}_{s}.csv" for i, s in enumerate(states)]
     m = campaign.manifest_from_dict(manifest_dict(files, odometer))
     plans = [
-        campaign.PassPlan(s, float(v), DT, -APPROACH, m.span + RUN_OUT)
+        healthy_campaigns.PassPlan(s, float(v), DT, -APPROACH, m.span + RUN_OUT)
         for s, v in zip(states, speeds, strict=True)
     ]
-    passes = campaign.simulate_campaign(
+    passes = healthy_campaigns.simulate_campaign(
         m,
         plans,
         seed=sim_ss,

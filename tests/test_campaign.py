@@ -9,6 +9,7 @@ import pytest
 import scipy.stats
 
 from bdpd import campaign as C
+from bdpd import healthy_campaigns as H
 from bdpd import scenario as sc
 from bdpd.difference import bdpd, common_grid
 from bdpd.measurement import measure_pass
@@ -160,26 +161,26 @@ def test_healthy_p_values_are_uniform():
     m = _small_manifest(0.002)
     rng = np.random.default_rng(5)
     plans = [
-        C.PassPlan(s, float(v), 0.004, -40.0, 12.0)
+        H.PassPlan(s, float(v), 0.004, -40.0, 12.0)
         for s, v in zip("aabb", rng.uniform(24, 26, 4), strict=True)
     ]
     cache = sc.ModelCache(max_size=8)
     observed = []
     for ss in np.random.SeedSequence(99).spawn(200):
         r = np.random.default_rng(ss.spawn(1)[0])
-        ps = C.simulate_campaign(
+        ps = H.simulate_campaign(
             m,
             plans,
             seed=ss,
             cache=cache,
             bias=r.uniform(-0.05, 0.05, (4, 2)),
-            lead_ins=C.settling_distance(m.vehicle, 26.0) + r.uniform(0, 30, 4),
+            lead_ins=H.settling_distance(m.vehicle, 26.0) + r.uniform(0, 30, 4),
         )
         observed.append(ps)
     first = C.analyse_passes(observed[0], m)
-    cal = C.calibrate(m, first, observed[0], 99)
+    cal = H.calibrate(m, first, observed[0], 99)
     p = [
-        C.p_value(
+        H.p_value(
             float(C.analyse_passes(ps, m).indicators["bdpd_peak"][1]),
             cal.simulated[:, 1],
         )

@@ -10,6 +10,7 @@ import xarray as xr
 import yaml
 
 from bdpd import campaign as C
+from bdpd import healthy_campaigns as H
 from bdpd.cli import main
 from bdpd.recording import STANDARD_GRAVITY, RecordingWarning, lowpass, read_recording
 
@@ -38,10 +39,10 @@ def simulated():
     """Four noise-free passes (two states, 24-26 m/s, own entry states) at 1 kHz."""
     m = C.manifest_from_dict(_manifest([f"p{i}.csv" for i in range(4)]))
     plans = [
-        C.PassPlan(s, v, 0.001, -40.0, SPAN + 2.0)
+        H.PassPlan(s, v, 0.001, -40.0, SPAN + 2.0)
         for s, v in zip(STATES, (24.0, 26.0, 25.3, 24.6), strict=True)
     ]
-    passes = C.simulate_campaign(
+    passes = H.simulate_campaign(
         m,
         plans,
         seed=11,
@@ -325,14 +326,14 @@ def test_dates_stay_strings(simulated, tmp_path, capsys):
 
 def test_p_value_and_threshold_agree():
     sims = np.arange(1.0, 100.0)  # N = 99
-    thr = C.threshold_of(sims, 0.05)  # m = 5: the 5th largest
+    thr = H.threshold_of(sims, 0.05)  # m = 5: the 5th largest
     assert thr == 95.0
     for obs in (94.5, 95.0, 95.5, 120.0):
-        assert (C.p_value(obs, sims) <= 0.05) == (obs > thr)
-    assert C.p_value(1000.0, sims) == pytest.approx(1 / 100)
-    assert math.isclose(C.p_value(0.0, sims), 1.0)
+        assert (H.p_value(obs, sims) <= 0.05) == (obs > thr)
+    assert H.p_value(1000.0, sims) == pytest.approx(1 / 100)
+    assert math.isclose(H.p_value(0.0, sims), 1.0)
     with pytest.raises(ValueError, match="too few"):
-        C.threshold_of(np.arange(10.0), 0.05)
+        H.threshold_of(np.arange(10.0), 0.05)
 
 
 # -- multi-axle: body_acceleration_K / axle_acceleration_K and netCDF passes --------

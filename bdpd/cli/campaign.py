@@ -198,11 +198,11 @@ def cmd_invert(args) -> int:
 
 
 def cmd_campaign(args) -> int:
-    from bdpd import campaign
+    from bdpd import campaign, healthy_campaigns
 
     m = campaign.load_manifest(args.manifest)
     if args.calibrate is not None:
-        campaign.check_calibration(m, args.calibrate)
+        healthy_campaigns.check_calibration(m, args.calibrate)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         passes = campaign.read_passes(m)
@@ -210,7 +210,7 @@ def cmd_campaign(args) -> int:
     result = campaign.analyse_passes(passes, m)
     cal = None
     if args.calibrate is not None:
-        cal = campaign.calibrate(m, result, passes, args.calibrate)
+        cal = healthy_campaigns.calibrate(m, result, passes, args.calibrate)
     write_netcdf(campaign.campaign_dataset(m, result, cal), args.output)
     print(json.dumps(campaign.summary(m, result, cal)))
     return 0
