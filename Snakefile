@@ -16,6 +16,7 @@ include: "workflow/rules/analyse.smk"
 include: "workflow/rules/plots.smk"
 include: "workflow/rules/figures_common.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/campaign_common.smk"
 include: "workflow/rules/campaign.smk"
 
 

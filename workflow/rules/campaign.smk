@@ -2,30 +2,7 @@
 # campaign=path/to/manifest.yaml` runs `bdpd campaign` on the manifest ->
 # results/campaigns/{name}/campaign.nc and its figures in the report. The manifest,
 # its vehicle file and every pass file are inputs (editing any reruns the analysis;
-# their SHA-256 are in campaign.nc); the manifest is validated when the workflow is
-# parsed, so a bad manifest fails before any job.
-from bdpd import campaign as _campaign_module
-
-CAMPAIGN = None
-if config.get("campaign"):
-    CAMPAIGN = _campaign_module.load_manifest(config["campaign"])
-
-
-def campaign_dir():
-    if CAMPAIGN is None:
-        raise ValueError(
-            "target campaign: give the manifest with --config campaign=path/manifest.yaml"
-        )
-    return f"results/campaigns/{CAMPAIGN.name}"
-
-
-def campaign_inputs(wildcards):
-    """The manifest, its vehicle file and its pass files."""
-    campaign_dir()
-    return {
-        "manifest": str(CAMPAIGN.path),
-        "files": [str(f) for f in _campaign_module.input_files(CAMPAIGN)[1:]],
-    }
+# their SHA-256 are in campaign.nc). Helpers: campaign_common.smk.
 
 
 rule campaign:
