@@ -535,6 +535,21 @@ WORKFLOW: tuple[Param, ...] = (
         kind="integer",
         low=1,
     ),
+    Param(
+        "campaign",
+        "",
+        "Manifest (YAML) of a campaign of recorded passes for the target `campaign` "
+        "(--config campaign=path/manifest.yaml; README 'Analysing measured passes'); "
+        "empty: none.",
+        kind="text",
+    ),
+    Param(
+        "campaign_calibrate",
+        99,
+        "Simulated healthy campaigns of the target `campaign` (thresholds, p-values).",
+        kind="integer",
+        low=1,
+    ),
 )
 """Top-level keys of the workflow config besides ``defaults`` and ``studies``."""
 
