@@ -1,4 +1,4 @@
-"""Command-line interface: ``bdpd frequencies | simulate | diff``.
+"""Command-line interface: ``bdpd frequencies | simulate | diff | calibrate``.
 
 Errors in the arguments or input files print one line on stderr naming the option and
 exit with status 2; no output file is left behind (outputs are written atomically).
@@ -11,6 +11,7 @@ import sys
 from collections.abc import Sequence
 
 from bdpd import __version__
+from bdpd.cli import calibrate
 from bdpd.cli.commands import cmd_diff, cmd_frequencies, cmd_simulate
 from bdpd.cli.options import (
     UsageError,
@@ -142,6 +143,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("monitoring", help="netCDF of the monitoring pass")
     p.add_argument("-o", "--output", required=True, help="output netCDF file")
     p.set_defaults(func=cmd_diff)
+
+    calibrate.add_parser(sub)
     return parser
 
 
