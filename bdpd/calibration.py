@@ -526,7 +526,10 @@ def _forward_basis(sys_: _System, p, pass_: _Pass, profile):
     forced = a @ rows.T
     steps, ch = forced.shape
     basis = np.zeros((steps, ch, 2 * n + ch))
-    basis[:, :, : 2 * n] = _free_responses(integ, sys_, steps)[0]
+    free, first = _free_responses(integ, sys_, steps)
+    # responses to unit initial displacements and velocities (a basis that does not
+    # depend on the eigensolver's ordering and phases of the eigenvectors)
+    basis[:, :, : 2 * n] = free @ np.linalg.inv(first)
     for i in range(ch):
         basis[:, i, 2 * n + i] = 1.0
     return forced, basis
@@ -612,12 +615,6 @@ class _Problem:
             self.passes[i],
             self.profile,
         )
-
-    def initial_state(self, x, i, coef) -> np.ndarray:
-        """The state [u, v] at the window start from the free-response coefficients."""
-        sys_ = self.system(x)
-        integ = LTIIntegrator(sys_.m, sys_.c, sys_.k, self.passes[i].dt)
-        return _free_responses(integ, sys_, 1)[1] @ coef
 
     def linear_solution(self, x):
         """Per pass: (weighted residual, linear unknowns) with the unknowns optimal."""
@@ -837,7 +834,7 @@ def calibrate(
             bounds=(problem.lower, problem.upper),
             method="trf",
             x_scale=1.0,
-            tr_solver="lsmr",
+            tr_solver="exact",
             max_nfev=max_evaluations,
             xtol=1e-10,
             ftol=1e-10,
@@ -849,12 +846,15 @@ def calibrate(
             )
         x0 = fit.x
         sols = problem.linear_solution(fit.x)
+        # new noise levels: the rms of each channel's (unweighted) residual
         problem.sigma = [
             np.maximum(
-                np.sqrt(np.mean(r.reshape(p.measured.shape) ** 2, axis=0)),
+                sigma * np.sqrt(np.mean(r.reshape(p.measured.shape) ** 2, axis=0)),
                 1e-12 * np.sqrt(np.mean(p.measured**2, axis=0)),
             )
-            for (r, _), p in zip(sols, problem.passes, strict=True)
+            for (r, _), p, sigma in zip(
+                sols, problem.passes, problem.sigma, strict=True
+            )
         ]
     return _result(problem, fit)
 
@@ -972,7 +972,7 @@ def _result(problem: _Problem, fit) -> CalibrationResult:
                 name=p.name,
                 position_offset=pos_est,
                 speed_factor=speed_est,
-                initial_state=problem.initial_state(x, i, c[:-ch]),
+                initial_state=c[:-ch].copy(),
                 bias={
                     nm: float(b)
                     for nm, b in zip(problem.channel_names, c[-ch:], strict=True)
