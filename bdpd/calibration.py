@@ -834,7 +834,9 @@ def calibrate(
             bounds=(problem.lower, problem.upper),
             method="trf",
             x_scale=1.0,
-            tr_solver="exact",
+            # lsmr: no dense SVD of the tall Jacobian at every step (slow on busy
+            # multi-threaded BLAS); SciPy's lsmr path fails for one variable
+            tr_solver="lsmr" if x0.size > 1 else "exact",
             max_nfev=max_evaluations,
             xtol=1e-10,
             ftol=1e-10,

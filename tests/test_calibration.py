@@ -7,6 +7,10 @@ included, an odometer with a scale error and an offset). The calibration sees on
 record, the known stretch of profile, the weighed masses and wrong initial guesses.
 """
 
+import contextlib
+import io
+import json
+
 import numpy as np
 import pytest
 import yaml
@@ -17,6 +21,7 @@ from bdpd.calibration import (
     calibrate,
     check_free,
     linear_vehicle,
+    vehicle_document,
 )
 from bdpd.cli import main
 from bdpd.difference import bdpd, common_grid
@@ -25,7 +30,7 @@ from bdpd.noise import add_channel_noise
 from bdpd.road import SampledProfile, iso8608_profile
 from bdpd.simulation import beam_bridge, beam_damage
 from bdpd.vbi import crossing, rigid_road_pass, simulate_axles
-from bdpd.vehicle import QuarterCar, load_vehicle
+from bdpd.vehicle import QuarterCar, load_vehicle, vehicle_from_dict
 
 G = 9.80665
 TRUE = QuarterCar()
@@ -112,11 +117,21 @@ def campaign_dir(tmp_path_factory, record, known):
 
 
 @pytest.fixture(scope="module")
-def calibrated(campaign_dir):
+def calibration(campaign_dir):
+    """``bdpd calibrate``: the vehicle file written and the JSON summary printed."""
     out = campaign_dir / "vehicle.yaml"
-    status = main(["calibrate", str(campaign_dir / "calibration.yaml"), "-o", str(out)])
+    stdout = io.StringIO()
+    with contextlib.redirect_stdout(stdout):
+        status = main(
+            ["calibrate", str(campaign_dir / "calibration.yaml"), "-o", str(out)]
+        )
     assert status == 0
-    return out
+    return out, json.loads(stdout.getvalue())
+
+
+@pytest.fixture(scope="module")
+def calibrated(calibration):
+    return calibration[0]
 
 
 def test_calibrate_recovers_the_vehicle_within_2_percent(calibrated):
@@ -138,14 +153,8 @@ def test_calibrate_recovers_the_vehicle_within_2_percent(calibrated):
     assert max(abs(e) for e in errors.values()) < 1e-3
 
 
-def test_calibrate_prints_estimates_with_standard_errors(campaign_dir, capsys):
-    out = campaign_dir / "again.yaml"
-    assert (
-        main(["calibrate", str(campaign_dir / "calibration.yaml"), "-o", str(out)]) == 0
-    )
-    import json
-
-    summary = json.loads(capsys.readouterr().out)
+def test_calibrate_prints_estimates_with_standard_errors(calibration):
+    summary = calibration[1]
     est = summary["estimates"]
     assert set(est) == {
         "suspension_stiffness",
@@ -203,10 +212,30 @@ def test_campaign_with_calibrated_vehicle_matches_true_vehicle(calibrated):
         return bdpd(*aps[0], *aps[1], grid=grid)
 
     truth = campaign(TRUE)
-    with_calibrated = campaign(calibrated_vehicle)
     peak = np.max(np.abs(truth))
     assert peak > 1e-4  # the 20 % crack's BDPD (~0.3 mm)
-    assert np.max(np.abs(with_calibrated - truth)) <= 0.05 * peak
+    # measured: 4e-4 of the peak (a 10 % error in k_s alone gives 8 %)
+    assert np.max(np.abs(campaign(calibrated_vehicle) - truth)) <= 0.05 * peak
+    # the initial guesses (k_s -25 %, c_s +40 %, k_t +26 %) would not do
+    guess = QuarterCar(**{k: v for k, v in _props().items() if k != "tyre_damping"})
+    assert np.max(np.abs(campaign(guess) - truth)) > 0.05 * peak
+
+
+def test_vehicle_document_is_a_vehicle_file_of_the_same_car():
+    props = _props() | {"tyre_damping": 0.0}
+    doc = vehicle_document("quarter_car", props)
+    assert doc["model"] == "quarter_car" and "tyre_damping" not in doc
+    assert vehicle_from_dict(doc) == QuarterCar(
+        **{k: v for k, v in props.items() if k != "tyre_damping"}
+    )
+    props["tyre_damping"] = 350.0  # the quarter_car file has no tyre damping
+    doc = vehicle_document("quarter_car", props)
+    assert doc["model"] == "linear"
+    lin, ref = vehicle_from_dict(doc).linear(), linear_vehicle("quarter_car", props)
+    for a, b in zip(lin.full_matrices(), ref.full_matrices(), strict=True):
+        np.testing.assert_array_equal(a, b)
+    assert lin.tyre_damping.tolist() == [350.0]
+    assert set(lin.sensors) == {"axle1", "body_above_axle1"}
 
 
 def test_noise_free_pass_is_fitted_exactly(record, known):
