@@ -61,6 +61,7 @@ import scipy.optimize
 
 from bdpd import _checks
 from bdpd.newmark import LTIIntegrator
+from bdpd.recording import JITTER
 from bdpd.road import SampledProfile
 from bdpd.vbi import path
 from bdpd.vehicle.half_car import HALF_CAR_KEYS, HalfCar
@@ -127,7 +128,9 @@ class CalibrationPass:
     Parameters
     ----------
     time : array_like (N,)
-        Sample times [s], uniform (1e-6 relative jitter at most).
+        Sample times [s], uniform within :data:`bdpd.recording.JITTER` (1 %) of the
+        mean step; the samples are taken as uniform at the mean step (as the
+        inversion takes them).
     accelerations : mapping of str to array_like (N,)
         Measured accelerations [m s-2], gravity removed, positive up, by channel name
         (``body_acceleration``, ``axle_acceleration``; half car ``..._K``).
@@ -691,10 +694,11 @@ def _prepare(pass_: CalibrationPass, names, profile, spacing, centre, ptol, stol
     t = _checks.finite_array(f"{where}: time", pass_.time)
     _checks.increasing(f"{where}: time", t)
     dt = float((t[-1] - t[0]) / (t.size - 1))
-    if np.max(np.abs(np.diff(t) - dt)) > 1e-6 * dt:
+    if np.max(np.abs(np.diff(t) - dt)) > JITTER * dt:
         raise ValueError(
             f"{where}: time is not uniform (steps {np.min(np.diff(t)):.6g} to "
-            f"{np.max(np.diff(t)):.6g} s); resample the record to a uniform step"
+            f"{np.max(np.diff(t)):.6g} s, more than {100 * JITTER:g} % from the mean "
+            "step); resample the record to a uniform step"
         )
     pos = _checks.finite_array(f"{where}: position", pass_.position)
     if pos.shape != t.shape:

@@ -341,6 +341,9 @@ def _set(path, value):
         (_set(("free",), ["tyre_mass"]), "free: unknown or not fittable 'tyre_mass'"),
         (_set(("vehicle", "model"), "half_car"), "vehicle: vehicle model half_car"),
         (_set(("signals", "gravity_included"), "yes"), "gravity_included must be true"),
+        (_set(("signals", "lowpass_hz"), 20.0), "signals.lowpass_hz must be null"),
+        (_set(("vehicle",), "linear.yaml"), "linear.yaml: no such file"),
+        (_set(("vehicle", "model"), "linear"), "model must be quarter_car or half_car"),
     ],
 )
 def test_bad_calibration_file(campaign_dir, tmp_path, capsys, edit, message):
@@ -367,7 +370,7 @@ def test_bad_pass_file(campaign_dir, tmp_path, capsys):
                 lines[5].replace(lines[5].split(",")[1], "nan", 1),
                 *lines[6:],
             ],
-            "line 6: NaN or inf",
+            "line 6: column body_acceleration is NaN or inf",
         ),
         "time": (
             [lines[0], lines[2], lines[1], *lines[3:]],

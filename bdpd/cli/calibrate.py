@@ -67,16 +67,14 @@ with the estimates and standard errors as comments, and a JSON summary on stdout
 Errors: one line, exit status 2, nothing written.
 """
 
-import csv
 import hashlib
 import json
 import os
 import sys
 import tempfile
+import warnings
 from collections.abc import Mapping
 from pathlib import Path
-
-import numpy as np
 
 from bdpd import __version__, _checks
 from bdpd.calibration import (
@@ -86,17 +84,20 @@ from bdpd.calibration import (
     SPEED_TOLERANCE,
     CalibrationPass,
     calibrate,
-    channels,
     check_free,
     linear_vehicle,
 )
 from bdpd.io import read_columns
+from bdpd.recording import (
+    STANDARD_GRAVITY,
+    UNITS,
+    RecordingWarning,
+    positions,
+    read_recording,
+    sensor_columns,
+)
 from bdpd.road import SampledProfile
 from bdpd.vehicle.files import _yaml_loader, vehicle_from_dict
-
-GRAVITY = 9.80665
-"""Standard gravity [m s-2], the default local gravity of the signals."""
-UNITS = ("m/s2", "g")
 
 _TOP = ("vehicle", "free", "profile", "signals", "registration", "fit", "passes")
 _REQUIRED = ("vehicle", "profile", "signals", "passes")
@@ -163,17 +164,9 @@ def _vehicle(spec, base: Path) -> tuple[str, dict]:
     return model, props
 
 
-def _header(path: Path) -> list[str]:
-    with path.open(newline="") as fh:
-        for row in csv.reader(fh):
-            if row and row[0].strip() and not row[0].startswith("#"):
-                return [h.strip() for h in row]
-    raise ValueError(f"{path}: empty file, expected a header row")
-
-
 def read_pass(
     path: Path,
-    names: tuple[str, ...],
+    vehicle,
     *,
     units: str,
     gravity_included: bool,
@@ -182,49 +175,45 @@ def read_pass(
     speed: float | None,
     where: str,
 ) -> CalibrationPass:
-    """A pass file as a :class:`~bdpd.calibration.CalibrationPass` (accelerations in
-    m s-2 without gravity; position on the profile's axis, see the module docstring).
+    """A pass file as a :class:`~bdpd.calibration.CalibrationPass`: read by
+    :func:`bdpd.recording.read_recording` (accelerations in m s-2 without gravity;
+    warnings about the declared units on stderr), the first axle's position on the
+    profile's axis by :func:`bdpd.recording.positions` with ``profile_start``.
     """
     if not path.is_file():
-        raise ValueError(f"{where}: {path}: no such file")
-    header = _header(path)
-    extra = [c for c in ("position_m", "speed_mps") if c in header]
-    if speed is not None and extra:
-        raise ValueError(
-            f"{where}.speed: {path} has a {extra[0]} column; give speed only for a "
-            "file with neither position_m nor speed_mps"
+        raise ValueError(f"{where}.file: {path}: no such file")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", RecordingWarning)
+        rec = read_recording(
+            path,
+            vehicle=vehicle,
+            units=units,
+            gravity_included=gravity_included,
+            gravity=gravity,
         )
-    if not extra and speed is None:
+    for w in caught:
+        if issubclass(w.category, RecordingWarning):
+            print(f"bdpd: warning: {w.message}", file=sys.stderr)
+        else:  # pragma: no cover - not ours
+            warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+    has = "position_m" if rec.position is not None else None
+    has = has or ("speed_mps" if rec.speed is not None else None)
+    if speed is not None and has:
+        raise ValueError(
+            f"{where}.speed: {path} has a {has} column; give speed only for a file "
+            "with neither position_m nor speed_mps"
+        )
+    if has is None and speed is None:
         raise ValueError(
             f"{where}: {path} has neither a position_m nor a speed_mps column: give "
             f"{where}.speed"
         )
-    cols = read_columns(path, ("time_s", *names, *extra[:1]))
-    t = cols[0]
-    scale = gravity if units == "g" else 1.0
-    acc = {}
-    for name, reading in zip(names, cols[1 : 1 + len(names)], strict=True):
-        a = reading * scale - (gravity if gravity_included else 0.0)
-        mean = float(np.mean(a))
-        if abs(mean) > 0.5 * gravity:
-            print(
-                f"bdpd: warning: {path}: {name} has a mean of {mean:.3g} m/s2 after "
-                f"removing the declared gravity (units {units}, gravity_included "
-                f"{str(gravity_included).lower()}): check the signals section",
-                file=sys.stderr,
-            )
-        acc[name] = a
-    if extra and extra[0] == "position_m":
-        travelled = cols[-1]
-    elif extra:
-        v = cols[-1]
-        travelled = np.concatenate(
-            [[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(t))]
-        )
-    else:
-        travelled = speed * (t - t[0])
+    columns = {sensor: col for col, sensor in sensor_columns(vehicle).items()}
     return CalibrationPass(
-        time=t, accelerations=acc, position=travelled - profile_start, name=str(path)
+        time=rec.time,
+        accelerations={columns[k]: v for k, v in rec.sensors.items()},
+        position=positions(rec, bridge_start=profile_start, speed=speed),
+        name=str(path),
     )
 
 
@@ -261,15 +250,20 @@ def _parse(doc, base: Path) -> dict:
     sig = _keys(
         "signals",
         doc["signals"],
-        ("units", "gravity_included", "gravity"),
+        ("units", "gravity_included", "gravity", "lowpass_hz"),
         ("units", "gravity_included"),
     )
+    if sig.get("lowpass_hz") is not None:
+        raise ValueError(
+            "signals.lowpass_hz must be null: the calibration fits the unfiltered "
+            f"accelerations, got {sig['lowpass_hz']!r}"
+        )
     if sig["units"] not in UNITS:
         raise ValueError(
             f"signals.units must be one of {', '.join(UNITS)}, got {sig['units']!r}"
         )
     gravity_included = _bool("signals.gravity_included", sig["gravity_included"])
-    gravity = _checks.positive("signals.gravity", sig.get("gravity", GRAVITY))
+    gravity = _checks.positive("signals.gravity", sig.get("gravity", STANDARD_GRAVITY))
     reg = _keys(
         "registration",
         doc.get("registration", {}),
@@ -279,8 +273,7 @@ def _parse(doc, base: Path) -> dict:
     passes = doc["passes"]
     if not isinstance(passes, list) or not passes:
         raise ValueError("passes must be a non-empty list of {file, profile_start}")
-    lin = linear_vehicle(model, props)
-    names = tuple(c for c, _ in channels(model, lin.axles))
+    vehicle = None if model == "quarter_car" else linear_vehicle(model, props)
     records = []
     for i, p in enumerate(passes):
         where = f"passes[{i}]"
@@ -296,7 +289,7 @@ def _parse(doc, base: Path) -> dict:
         records.append(
             read_pass(
                 base / p["file"],
-                names,
+                vehicle,
                 units=sig["units"],
                 gravity_included=gravity_included,
                 gravity=gravity,
