@@ -837,7 +837,7 @@ def calibrate(
             x0,
             bounds=(problem.lower, problem.upper),
             method="trf",
-            x_scale=1.0,
+            x_scale="jac",
             # lsmr: no dense SVD of the tall Jacobian at every step (slow on busy
             # multi-threaded BLAS); SciPy's lsmr path fails for one variable
             tr_solver="lsmr" if x0.size > 1 else "exact",
@@ -893,12 +893,14 @@ def _result(problem: _Problem, fit) -> CalibrationResult:
     cols = []
     for j in range(x.size):
         h = 1e-6 * max(1.0, abs(x[j]))
+        # central difference, one-sided within the bounds (a damping at 0)
+        lo = max(x[j] - h, problem.lower[j])
+        hi = min(x[j] + h, problem.upper[j])
         xp, xm = x.copy(), x.copy()
-        xp[j] += h
-        xm[j] -= h
+        xp[j], xm[j] = hi, lo
         cols.append(
             (problem.full_residual(xp, coefs) - problem.full_residual(xm, coefs))
-            / (2 * h)
+            / (hi - lo)
         )
     blocks = []
     for i, p in enumerate(problem.passes):

@@ -383,3 +383,55 @@ def test_bad_pass_file(campaign_dir, tmp_path, capsys):
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and message in err[0], (name, err)
         assert not out.exists()
+
+
+def test_half_car_calibration_through_the_cli(tmp_path, road, known):
+    """Two axles (VBI-2D's truck): both suspensions and tyres within 2 %, from a
+    60 dB pass in m/s2 without gravity, position from speed_mps."""
+    from bdpd.vehicle import HalfCar
+
+    car = HalfCar()
+    t = np.arange(0.0, 60.0 / SPEED, DT)
+    x = -15.0 + SPEED * t
+    _, _, a, _ = rigid_road_pass(car, road, x_first=x, dt=DT, speed=SPEED)
+    sensors = {nm: a @ row for nm, row in car.linear().sensors.items()}
+    noisy = add_channel_noise(sensors, snr_db=60, seed=9)
+    names = {f"axle_acceleration_{k}": f"axle{k}" for k in (1, 2)}
+    names |= {f"body_acceleration_{k}": f"body_above_axle{k}" for k in (1, 2)}
+    speed = np.full_like(t, SPEED * 0.997)  # a speedometer reading 0.3 % low
+    cols = np.column_stack([t, *(noisy[s] for s in names.values()), speed])
+    header = ",".join(["time_s", *names, "speed_mps"])
+    np.savetxt(tmp_path / "pass.csv", cols, delimiter=",", fmt="%.17g", header=header)
+    (tmp_path / "pass.csv").write_text(
+        (tmp_path / "pass.csv").read_text().removeprefix("# ")
+    )
+    np.savetxt(
+        tmp_path / "profile.csv",
+        np.column_stack([known.x, known.z]),
+        delimiter=",",
+        fmt="%.17g",
+        header="x_m,elevation_m",
+        comments="",
+    )
+    props = car.describe_properties()
+    guess = props | {
+        "suspension_stiffness": [4.5e6, 7.5e6],
+        "suspension_damping": [1.3e4, 0.8e4],
+        "tyre_stiffness": [2.1e6, 1.5e6],
+    }
+    doc = {
+        "vehicle": {"model": "half_car", **guess},
+        "profile": "profile.csv",
+        "signals": {"units": "m/s2", "gravity_included": False},
+        "passes": [{"file": "pass.csv", "profile_start": 15.0 * 0.997}],
+    }
+    (tmp_path / "calibration.yaml").write_text(yaml.safe_dump(doc))
+    out = tmp_path / "truck.yaml"
+    assert main(["calibrate", str(tmp_path / "calibration.yaml"), "-o", str(out)]) == 0
+    fitted = load_vehicle(out)
+    assert isinstance(fitted, HalfCar)
+    for name in ("suspension_stiffness", "suspension_damping", "tyre_stiffness"):
+        np.testing.assert_allclose(getattr(fitted, name), props[name], rtol=0.02)
+        np.testing.assert_allclose(getattr(fitted, name), props[name], rtol=1e-3)
+    assert max(fitted.tyre_damping) <= TYRE_DAMPING_BOUND
+    assert fitted.axle_mass == car.axle_mass and fitted.body_mass == car.body_mass
