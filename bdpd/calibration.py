@@ -111,6 +111,9 @@ POSITION_TOLERANCE = 0.5
 SPEED_TOLERANCE = 0.02
 """Default largest |speed_factor - 1| searched."""
 MAX_EVALUATIONS = 400
+SIGNIFICANCE = 2.0
+"""A quarter car's tyre damping within this many standard errors of 0 is written as
+none (a ``quarter_car`` file; :attr:`CalibrationResult.tyre_damping_dropped`)."""
 """Default limit of residual evaluations of each least-squares fit."""
 
 _DAMPING = ("suspension_damping", "tyre_damping")
@@ -205,9 +208,28 @@ class CalibrationResult:
 
         return vehicle_from_dict(self.vehicle_document())
 
+    @property
+    def tyre_damping_dropped(self) -> bool:
+        """Whether a quarter car's fitted tyre damping is left out of the vehicle
+        file: it is not significantly different from 0 (within
+        :data:`SIGNIFICANCE` standard errors), so the car is written as a
+        ``quarter_car`` (which has none) rather than a ``linear`` vehicle."""
+        est = self.estimates.get("tyre_damping")
+        return (
+            self.model == "quarter_car"
+            and est is not None
+            and est.value > 0
+            and est.value <= SIGNIFICANCE * est.standard_error
+        )
+
     def vehicle_document(self) -> dict:
-        """The vehicle file of the calibrated vehicle (see :func:`vehicle_document`)."""
-        return vehicle_document(self.model, self.properties)
+        """The vehicle file of the calibrated vehicle (see :func:`vehicle_document`;
+        a quarter car's insignificant tyre damping is left out,
+        :attr:`tyre_damping_dropped`)."""
+        props = dict(self.properties)
+        if self.tyre_damping_dropped:
+            props["tyre_damping"] = 0.0
+        return vehicle_document(self.model, props)
 
     def describe(self) -> dict:
         """JSON-serialisable summary: estimates with standard errors, per-pass fits."""

@@ -134,7 +134,8 @@ def calibrated(calibration):
     return calibration[0]
 
 
-def test_calibrate_recovers_the_vehicle_within_2_percent(calibrated):
+def test_calibrate_recovers_the_vehicle_within_2_percent(calibration):
+    calibrated, summary = calibration
     text = calibrated.read_text()
     assert text.startswith("# Calibrated by bdpd")
     vehicle = load_vehicle(calibrated)
@@ -148,7 +149,12 @@ def test_calibrate_recovers_the_vehicle_within_2_percent(calibrated):
     }
     for name, err in errors.items():
         assert abs(err) < 0.02, (name, err)
-    assert abs(lin.tyre_damping[0]) <= TYRE_DAMPING_BOUND
+    tyre_damping = summary["estimates"]["tyre_damping"]
+    assert abs(tyre_damping["value"]) <= TYRE_DAMPING_BOUND
+    # written as a quarter_car (no tyre damping) only if not significantly > 0
+    dropped = tyre_damping["value"] <= 2 * tyre_damping["standard_error"]
+    assert isinstance(vehicle, QuarterCar) == dropped
+    assert lin.tyre_damping[0] == (0.0 if dropped else tyre_damping["value"])
     # far better than the target at 60 dB: the forward model is the simulator's own
     assert max(abs(e) for e in errors.values()) < 1e-3
 

@@ -61,8 +61,9 @@ error)::
     axle is at x = 0 of the profile; ``speed`` [m/s]: only for a file with neither
     ``position_m`` nor ``speed_mps``.
 
-Output: the calibrated vehicle file (``quarter_car``; a quarter car with tyre damping
-> 0 as ``linear``, see :func:`bdpd.calibration.vehicle_document`; ``half_car``),
+Output: the calibrated vehicle file (``quarter_car``; a quarter car with a tyre
+damping significantly > 0 as ``linear``, see :func:`bdpd.calibration.vehicle_document`
+and :attr:`bdpd.calibration.CalibrationResult.tyre_damping_dropped`; ``half_car``),
 with the estimates and standard errors as comments, and a JSON summary on stdout.
 Errors: one line, exit status 2, nothing written.
 """
@@ -81,6 +82,7 @@ from bdpd.calibration import (
     DEFAULT_FREE,
     MAX_EVALUATIONS,
     POSITION_TOLERANCE,
+    SIGNIFICANCE,
     SPEED_TOLERANCE,
     CalibrationPass,
     calibrate,
@@ -349,6 +351,11 @@ def vehicle_text(result, *, source: Path) -> str:
         lines.append(
             f"#   {name}: {est.value:.6g} +- {est.standard_error:.3g} "
             f"{_units(name)}{flag}"
+        )
+    if result.tyre_damping_dropped:
+        lines.append(
+            "#   tyre_damping is not significantly different from 0 (within "
+            f"{SIGNIFICANCE:g} standard errors): written as a quarter_car, which has none"
         )
     for p in result.passes:
         reg = []
