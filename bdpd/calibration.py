@@ -675,8 +675,14 @@ def _least_squares(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     norm = np.sqrt(np.einsum("ij,ij->j", a, a))
     an = a / norm
     gram = an.T @ an
-    coef = np.linalg.solve(gram, an.T @ b)
-    coef += np.linalg.solve(gram, an.T @ (b - an @ coef))
+    try:
+        coef = np.linalg.solve(gram, an.T @ b)
+        coef += np.linalg.solve(gram, an.T @ (b - an @ coef))
+    except np.linalg.LinAlgError:
+        raise CalibrationError(
+            "the initial state and the accelerometer biases are not determined by "
+            "the fitted window (too short a record on the profile?)"
+        ) from None
     return coef / norm
 
 
@@ -834,8 +840,17 @@ def calibrate(
         raise ValueError("passes must be a non-empty list of CalibrationPass")
     names = tuple(c for c, _ in channels(model, lin.axles))
     centre = 0.5 * (profile.x[0] + profile.x[-1])
+    # the window keeps every axle on the profile for any registration searched
     prepared = [
-        _prepare(p, names, profile, lin.axle_spacing, centre, ptol, stol)
+        _prepare(
+            p,
+            names,
+            profile,
+            lin.axle_spacing,
+            centre,
+            ptol if fit_position else 0.0,
+            stol if fit_speed else 0.0,
+        )
         for p in passes
     ]
     problem = _Problem(

@@ -292,6 +292,19 @@ def test_scaling_every_mass_damping_and_stiffness_leaves_the_response(record, ro
     check_free("quarter_car", ["axle_mass", "tyre_stiffness"])  # one mass: fine
 
 
+def test_one_mass_may_be_freed(record, known):
+    """With the body mass weighed, a wrong axle mass (+15 %) is fitted too."""
+    t, x, a = record
+    props = _props() | {"axle_mass": 1.15 * TRUE.axle_mass}
+    free = ["axle_mass", "suspension_stiffness", "suspension_damping", "tyre_stiffness"]
+    res = calibrate([_pass(t, _noisy(a), x)], known, props, free=free)
+    for name in free:
+        assert res.estimates[name].value == pytest.approx(
+            getattr(TRUE, name), rel=1e-3
+        ), name
+    assert res.properties["body_mass"] == TRUE.body_mass
+
+
 def test_a_fit_that_does_not_converge_is_an_error(record, known):
     t, x, a = record
     with pytest.raises(CalibrationError, match="did not converge"):
