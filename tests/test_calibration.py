@@ -220,9 +220,9 @@ def test_campaign_with_calibrated_vehicle_matches_true_vehicle(calibrated):
     truth = campaign(TRUE)
     peak = np.max(np.abs(truth))
     assert peak > 1e-4  # the 20 % crack's BDPD (~0.3 mm)
-    # measured: 4e-4 of the peak (a 10 % error in k_s alone gives 8 %)
+    # measured: 2e-5 of the peak (a 10 % error in k_s alone gives 8 %)
     assert np.max(np.abs(campaign(calibrated_vehicle) - truth)) <= 0.05 * peak
-    # the initial guesses (k_s -25 %, c_s +40 %, k_t +26 %) would not do
+    # the initial guesses (k_s -25 %, c_s +40 %, k_t +26 %) would not do (31 %)
     guess = QuarterCar(**{k: v for k, v in _props().items() if k != "tyre_damping"})
     assert np.max(np.abs(campaign(guess) - truth)) > 0.05 * peak
 
