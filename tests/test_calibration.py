@@ -189,11 +189,18 @@ def test_calibrate_prints_estimates_with_standard_errors(calibration):
     assert abs(offset["value"] - offset_true) < 5 * offset["standard_error"]
 
 
-def test_calibrated_vehicle_runs_bdpd_simulate(calibrated, tmp_path):
+def test_calibrated_vehicle_runs_bdpd_simulate_and_invert(
+    calibrated, campaign_dir, tmp_path
+):
     out = tmp_path / "pass.nc"
     args = ["simulate", "--vehicle", str(calibrated), "--approach", "5", "-o", str(out)]
     assert main(args) == 0
     assert out.stat().st_size > 0
+    ap = tmp_path / "ap.nc"
+    pass_file = str(campaign_dir / "pass.csv")
+    args = ["invert", pass_file, "--vehicle", str(calibrated), "--units", "g"]
+    assert main([*args, "--gravity-included", "-o", str(ap)]) == 0
+    assert ap.stat().st_size > 0
 
 
 def test_campaign_with_calibrated_vehicle_matches_true_vehicle(calibrated):
