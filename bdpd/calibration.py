@@ -51,6 +51,11 @@ its own stiffness and damping over a broadband profile. A pass at one speed exci
 the profile's wavelengths at one set of frequencies; class A roads are broadband
 enough for both modes (body bounce ~0.7 Hz needs a few seconds of record, see
 ``docs/calibration.md``).
+
+The result's vehicle file (:meth:`CalibrationResult.vehicle_document`) is one
+:func:`bdpd.vehicle.load_vehicle` reads: a ``half_car``, or a ``quarter_car`` (a
+tyre damping within :data:`SIGNIFICANCE` standard errors of 0 left out; a larger one
+makes it a ``linear`` vehicle). The known stretch must be rigid ground (not a bridge).
 """
 
 from collections.abc import Mapping, Sequence
@@ -1056,6 +1061,7 @@ def _variable_name(problem: _Problem, j: int) -> str:
 
 __all__ = [
     "DEFAULT_FREE",
+    "SIGNIFICANCE",
     "FITTABLE",
     "MASSES",
     "MODELS",
