@@ -299,6 +299,29 @@ def test_scaling_every_mass_damping_and_stiffness_leaves_the_response(record, ro
     check_free("quarter_car", ["axle_mass", "tyre_stiffness"])  # one mass: fine
 
 
+def test_two_passes_are_fitted_jointly(record, road, known):
+    """A second pass at 14 m/s from another start: one vehicle, two registrations;
+    the joint fit is more precise than either pass alone."""
+    t, x, a = record
+    t2 = np.arange(0.0, 80.0 / 14.0, DT)
+    x2 = -35.0 + 14.0 * t2
+    _, _, a2, _ = rigid_road_pass(TRUE, road, x_first=x2, dt=DT, speed=14.0)
+    first = _pass(t, _noisy(a), x + 0.04)
+    second = _pass(t2, _noisy(a2, seed=4), 0.99 * x2 - 0.02)
+    joint = calibrate([first, second], known, _props())
+    alone = [calibrate([p], known, _props()) for p in (first, second)]
+    for name in ("suspension_stiffness", "suspension_damping", "tyre_stiffness"):
+        est = joint.estimates[name]
+        assert est.value == pytest.approx(getattr(TRUE, name), rel=1e-3), name
+        assert est.standard_error < min(r.estimates[name].standard_error for r in alone)
+    offsets = [p.position_offset.value for p in joint.passes]
+    factors = [p.speed_factor.value for p in joint.passes]
+    assert factors == pytest.approx([1.0, 1 / 0.99], abs=1e-5)
+    assert offsets[0] == pytest.approx(-0.04, abs=1e-4)
+    # s = c + offset + factor (0.99 x - 0.02 - c) = x with c = 20 m, factor 1/0.99
+    assert offsets[1] == pytest.approx((0.02 + 20.0) / 0.99 - 20.0, abs=1e-4)
+
+
 def test_one_mass_may_be_freed(record, known):
     """With the body mass weighed, a wrong axle mass (+15 %) is fitted too."""
     t, x, a = record
