@@ -120,6 +120,10 @@ def _keys(where: str, d, allowed, required=()) -> dict:
     return dict(d)
 
 
+def _one_line(err) -> str:
+    return " ".join(str(err).split())
+
+
 def _bool(where: str, value) -> bool:
     if not isinstance(value, bool):
         raise ValueError(f"{where} must be true or false, got {value!r}")
@@ -137,7 +141,9 @@ def _vehicle(spec, base: Path) -> tuple[str, dict]:
         try:
             spec = yaml.load(path.read_text(), Loader=_yaml_loader())  # noqa: S506
         except yaml.YAMLError as err:
-            raise ValueError(f"vehicle: {path}: not valid YAML ({err})") from None
+            raise ValueError(
+                f"vehicle: {path}: not valid YAML ({_one_line(err)})"
+            ) from None
         where = f"vehicle: {path}"
         inline = False
     else:
@@ -231,7 +237,7 @@ def load_calibration(path: str | os.PathLike) -> dict:
     try:
         doc = yaml.load(path.read_text(), Loader=_yaml_loader())  # noqa: S506 (safe)
     except yaml.YAMLError as err:
-        raise ValueError(f"{path}: not valid YAML ({err})") from None
+        raise ValueError(f"{path}: not valid YAML ({_one_line(err)})") from None
     try:
         return _parse(doc, path.parent)
     except ValueError as err:
