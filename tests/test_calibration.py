@@ -8,6 +8,7 @@ record, the known stretch of profile, the weighed masses and wrong initial guess
 """
 
 import contextlib
+import hashlib
 import io
 import json
 
@@ -138,6 +139,9 @@ def test_calibrate_recovers_the_vehicle_within_2_percent(calibration):
     calibrated, summary = calibration
     text = calibrated.read_text()
     assert text.startswith("# Calibrated by bdpd")
+    for name in ("calibration.yaml", "profile.csv", "pass.csv"):  # provenance
+        digest = hashlib.sha256((calibrated.parent / name).read_bytes()).hexdigest()
+        assert f"# sha256 {digest} {name}" in text
     vehicle = load_vehicle(calibrated)
     lin = vehicle.linear()
     m, c, k = lin.mass, lin.damping, lin.stiffness

@@ -68,7 +68,6 @@ with the estimates and standard errors as comments, and a JSON summary on stdout
 Errors: one line, exit status 2, nothing written.
 """
 
-import hashlib
 import json
 import os
 import sys
@@ -97,6 +96,7 @@ from bdpd.recording import (
     positions,
     read_recording,
     sensor_columns,
+    sha256,
 )
 from bdpd.road import SampledProfile
 from bdpd.vehicle.files import _yaml_loader, vehicle_from_dict
@@ -252,7 +252,7 @@ def _parse(doc, base: Path) -> dict:
         raise ValueError(f"profile must be a file name, got {doc['profile']!r}")
     try:
         x, z = read_columns(base / doc["profile"], ("x_m", "elevation_m"))
-        profile = SampledProfile(x, z)
+        profile = SampledProfile(x, z, info={"file": str(base / doc["profile"])})
     except ValueError as err:
         raise ValueError(f"profile: {err}") from None
     sig = _keys(
@@ -340,16 +340,17 @@ def _units(name: str) -> str:
     return "kg"
 
 
-def vehicle_text(result, *, source: Path) -> str:
-    """The calibrated vehicle file: comments (provenance, estimates +- standard
+def vehicle_text(result, *, sources: list[Path]) -> str:
+    """The calibrated vehicle file: comments (provenance: bdpd version and the SHA-256
+    of every input file, ``sources[0]`` the calibration file; estimates +- standard
     errors), then the YAML of :meth:`CalibrationResult.vehicle_document`."""
     import yaml
 
-    digest = hashlib.sha256(source.read_bytes()).hexdigest()
     lines = [
-        f"# Calibrated by bdpd {__version__} (bdpd calibrate) from {source.name}",
-        f"# sha256 {digest}; {len(result.passes)} pass(es); "
-        f"{result.evaluations} evaluations: {result.message}",
+        f"# Calibrated by bdpd {__version__} (bdpd calibrate) from {sources[0].name}: "
+        f"{len(result.passes)} pass(es), {result.evaluations} evaluations, "
+        f"{result.message}",
+        *(f"# sha256 {sha256(p)} {p.name}" for p in sources),
         "# fitted (estimate +- standard error):",
     ]
     for name, est in result.estimates.items():
@@ -398,7 +399,9 @@ def cmd_calibrate(args) -> int:
     source = Path(args.calibration)
     kwargs = load_calibration(source)
     result = calibrate(**kwargs)
-    text = vehicle_text(result, source=source)
+    sources = [source, Path(kwargs["profile"].describe()["file"])]
+    sources += [Path(p.name) for p in kwargs["passes"]]
+    text = vehicle_text(result, sources=sources)
     # the file must be one the other commands accept
     import yaml
 
