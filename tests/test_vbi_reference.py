@@ -140,3 +140,69 @@ def test_truncated_modes_with_static_correction_match_full_model():
     bd = {m: out[m, 0.2][1] - out[m, 0.0][1] for m in (None, 20)}
     assert np.max(np.abs(bd[20] - bd[None])) < 1e-9  # BDPD peak ~3e-4 m
     assert beam_bridge(span=10, modes=20).truncated
+
+
+# --- time-step convergence against VBI-2D at dt = 0.1 ms ---------------------------
+
+
+@pytest.fixture(scope="module")
+def fine_reference(reference):
+    return reference("vbi2d_qcar_smooth_coupled_dt1e-4.csv")
+
+
+def test_quarter_car_matches_vbi2d_at_a_tenth_of_a_millisecond(
+    reference, fine_reference
+):
+    """The same run at dt = 0.1 ms (4001 samples): the two programs still agree.
+
+    Observed: 1.4e-6 of the peak in the body acceleration (8.6e-8 m s-2), <= 1.6e-7
+    in every other signal; the files carry 11 significant digits.
+    """
+    bridge = beam_bridge(span=10, elements=100, damping_ratio=0.0)
+    cross = crossing(bridge, speed=25.0, approach=0.0, dt=1e-4)
+    res = simulate_pass(cross, QuarterCar(), SmoothProfile())
+    np.testing.assert_allclose(res.time, fine_reference["t_s"], atol=1e-12)
+    for column, attr in SIGNALS.items():
+        err = max_relative_error(getattr(res, attr), fine_reference[column])
+        assert err <= 2e-6, f"{attr} differs from VBI-2D (0.1 ms) by {err:.2e}"
+    force = np.full(cross.steps - cross.first_on_bridge, -165_789.0)
+    w_mid = cross.probe_influence @ force
+    fe = reference("vbi2d_movingforce_novbi_dt1e-4.csv")["w_mid_up_m"]
+    assert max_relative_error(w_mid, fe) <= 1e-6
+    exact = reference("analytical_movingforce_fryba_dt1e-4.csv")[
+        "w_mid_up_m_P165789N_50modes"
+    ]
+    # 50-mode series vs the 100-element FE: 5.6e-5 at 0.1 ms (1.6e-3 at 1 ms)
+    assert max_relative_error(w_mid, exact) <= 2e-4
+
+
+def test_default_time_step_error_against_the_converged_vbi2d_run(
+    fine_reference, reference_crossing
+):
+    """The studies' 1 ms step against VBI-2D at 0.1 ms (time-step converged).
+
+    Newmark's average acceleration rule is second order: halving dt from 2 ms to
+    1 ms to 0.5 ms divides the body-acceleration error by ~4 (observed 3.9, 4.2), and
+    the 1 ms error is below the paper's own 1 % convergence criterion (observed: body
+    acceleration 0.22 %, axle acceleration 0.69 %, midspan displacement 0.15 %,
+    contact force 0.006 % of their peaks).
+    """
+    bridge = reference_crossing.bridge
+    err = {}
+    for dt, every in ((2e-3, 20), (1e-3, 10), (5e-4, 5)):
+        cross = (
+            reference_crossing
+            if dt == 1e-3
+            else crossing(bridge, speed=25.0, approach=0.0, dt=dt)
+        )
+        res = simulate_pass(cross, QuarterCar(), SmoothProfile())
+        np.testing.assert_allclose(res.time, fine_reference["t_s"][::every], atol=1e-12)
+        err[dt] = {
+            attr: max_relative_error(getattr(res, attr), fine_reference[col][::every])
+            for col, attr in SIGNALS.items()
+        }
+    body = [err[dt]["body_acceleration"] for dt in (2e-3, 1e-3, 5e-4)]
+    for coarse, fine in zip(body[:-1], body[1:], strict=True):
+        assert 3.0 < coarse / fine < 5.0, f"not second order: {body}"
+    for attr in ("body_acceleration", "axle_acceleration", "probe_displacement"):
+        assert err[1e-3][attr] < 0.01, (attr, err[1e-3][attr])
