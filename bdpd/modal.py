@@ -20,6 +20,12 @@ from bdpd import _checks
 
 DAMPING_RATIO = 0.03
 """Rayleigh damping ratio of modes 1 and 2 (*unverified*: not in the paper)."""
+DAMAGED_DAMPING = ("refit", "healthy")
+"""How the damaged bridge's Rayleigh damping is set: ``"refit"`` (the default) fits
+alpha, beta again on the damaged bridge's modes 1 and 2, so each bridge has the ratio
+on its own first two modes; ``"healthy"`` keeps the healthy bridge's alpha, beta, so
+``C = alpha M + beta K_damaged`` (still proportional: the modal solution stands).
+The paper does not say which it used (*unverified*)."""
 STUDY_MODES = 20
 """Modes the studies keep (the rest by a static correction: bridge displacement
 within 1e-6 of the full FE model)."""
@@ -68,7 +74,12 @@ class ModalBridge:
     damping_ratio : float
         Rayleigh damping ratio fitted on modes 1 and 2.
     zeta : ndarray (m,)
-        Modal damping ratios implied by the Rayleigh fit.
+        Modal damping ratios implied by the Rayleigh coefficients.
+    rayleigh : (float, float)
+        Rayleigh coefficients (alpha [s-1], beta [s]) of ``C = alpha M + beta K``.
+    rayleigh_given : bool
+        True when alpha, beta were given (e.g. the healthy bridge's, kept for the
+        damaged one) rather than fitted on this bridge's modes 1 and 2.
     """
 
     fe: BridgeFE
@@ -77,6 +88,7 @@ class ModalBridge:
     damping_ratio: float
     zeta: np.ndarray = field(repr=False)
     rayleigh: tuple[float, float]
+    rayleigh_given: bool = False
 
     @property
     def length(self) -> float:
@@ -130,15 +142,22 @@ class ModalBridge:
 
     def describe(self) -> dict:
         """JSON-serialisable description (FE model, modes, damping)."""
-        return {
+        out = {
             **self.fe.describe(),
             "damping_ratio": self.damping_ratio,
             "modes": int(self.omega.size),
         }
+        if self.rayleigh_given:
+            out["rayleigh"] = list(self.rayleigh)
+        return out
 
 
 def modal_bridge(
-    fe: BridgeFE, *, damping_ratio: float = DAMPING_RATIO, modes: int | None = None
+    fe: BridgeFE,
+    *,
+    damping_ratio: float = DAMPING_RATIO,
+    modes: int | None = None,
+    rayleigh: tuple[float, float] | None = None,
 ) -> ModalBridge:
     """Eigen-analysis of ``fe`` and Rayleigh damping fitted on modes 1 and 2.
 
@@ -152,6 +171,11 @@ def modal_bridge(
     modes : int, optional
         Number of modes to keep; default all (exact). Fewer modes trade accuracy for
         speed in the per-pass cost (see the README for the measured effect).
+    rayleigh : (float, float), optional
+        Rayleigh coefficients (alpha [s-1], beta [s]) to use instead of the fit, e.g.
+        the healthy bridge's ``rayleigh`` for a damaged one (:data:`DAMAGED_DAMPING`
+        ``"healthy"``); ``damping_ratio`` is then only recorded. Modal damping is
+        ``zeta_n = alpha / (2 omega_n) + beta omega_n / 2`` either way.
     """
     damping_ratio = _checks.in_range("damping_ratio", damping_ratio, 0.0, 1.0)
     n = fe.stiffness.shape[0]
@@ -172,7 +196,14 @@ def modal_bridge(
     if lam[0] <= 0:
         raise ValueError("the bridge model has a rigid-body mode: check its supports")
     omega = np.sqrt(lam)
-    if omega.size >= 2:
+    if rayleigh is not None:
+        alpha, beta = (
+            _checks.non_negative(name, v)
+            for name, v in zip(
+                ("rayleigh alpha", "rayleigh beta"), rayleigh, strict=True
+            )
+        )
+    elif omega.size >= 2:
         alpha, beta = rayleigh_coefficients(omega[0], omega[1], damping_ratio)
     else:
         alpha, beta = 2 * damping_ratio * omega[0], 0.0
@@ -184,4 +215,5 @@ def modal_bridge(
         damping_ratio=damping_ratio,
         zeta=zeta,
         rayleigh=(float(alpha), float(beta)),
+        rayleigh_given=rayleigh is not None,
     )

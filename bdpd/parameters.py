@@ -39,7 +39,7 @@ from typing import Any
 
 from bdpd.beam import DEFAULT_SPAN, DENSITY, ELEMENTS, YOUNGS_MODULUS
 from bdpd.damage import CRACK_AT
-from bdpd.modal import DAMPING_RATIO, STUDY_MODES
+from bdpd.modal import DAMAGED_DAMPING, DAMPING_RATIO, STUDY_MODES
 from bdpd.plate import ELEMENTS_Y, POISSON, TRACK_FRACTION
 from bdpd.road import COHERENCE_MODELS, ISO_CLASSES, LANE_WIDTH, ROAD_CLASS, SPACING
 from bdpd.spec import Param, check, jsonable, schema_of
@@ -126,6 +126,15 @@ SCENARIO: tuple[Param, ...] = (
         low=0.0,
         high=1.0,
         high_open=True,
+    ),
+    Param(
+        "bridge.damaged_damping",
+        "refit",
+        "Damaged bridge's Rayleigh damping: refit = alpha, beta fitted again on its "
+        "modes 1-2; healthy = the healthy bridge's alpha, beta, C = alpha M + beta "
+        "K_damaged (unverified: the paper does not say).",
+        kind="choice",
+        choices=DAMAGED_DAMPING,
     ),
     Param(
         "bridge.poisson",

@@ -28,7 +28,7 @@ from bdpd import parameters
 from bdpd.beam import table2_section
 from bdpd.difference import INDICATORS, bdpd, indicators
 from bdpd.measurement import MeasuredPass, measure_pass
-from bdpd.modal import modal_bridge
+from bdpd.modal import BridgeFE, modal_bridge
 from bdpd.road import Carpet, SmoothProfile, iso8608_carpet
 from bdpd.simulation import beam_damage
 from bdpd.vbi import Crossing, crossing, simulate_pass
@@ -349,7 +349,40 @@ def is_damaged(s: Mapping) -> bool:
 
 
 def build_crossing(s: Mapping, *, damaged: bool, track: float | None) -> Crossing:
-    """Healthy or damaged bridge of the scenario, prepared for its passes."""
+    """Healthy or damaged bridge of the scenario, prepared for its passes.
+
+    The damaged bridge's Rayleigh damping follows ``bridge.damaged_damping``
+    (:data:`bdpd.modal.DAMAGED_DAMPING`): ``"refit"`` fits alpha, beta on its own
+    modes 1 and 2, ``"healthy"`` keeps the healthy bridge's.
+    """
+    b = s["bridge"]
+    rayleigh = None
+    if damaged and b["damaged_damping"] == "healthy":
+        healthy = modal_bridge(
+            bridge_fe(s, damaged=False),
+            damping_ratio=b["damping_ratio"],
+            modes=b["modes"],
+        )
+        rayleigh = healthy.rayleigh
+    bridge = modal_bridge(
+        bridge_fe(s, damaged=damaged),
+        damping_ratio=b["damping_ratio"],
+        modes=b["modes"],
+        rayleigh=rayleigh,
+    )
+    return crossing(
+        bridge,
+        speed=s["vehicle"]["speed"],
+        approach=s["road"]["approach"],
+        dt=s["measurement"]["dt"],
+        track=track,
+        acceleration=s["vehicle"]["acceleration"],
+        exit=s["road"]["exit"],
+    )
+
+
+def bridge_fe(s: Mapping, *, damaged: bool) -> BridgeFE:
+    """FE model (beam or plate) of the scenario's healthy or damaged bridge."""
     b, d = s["bridge"], s["damage"]
     depth = d["depth"] if damaged else 0.0
     if b["model"] == "beam":
@@ -401,16 +434,7 @@ def build_crossing(s: Mapping, *, damaged: bool, track: float | None) -> Crossin
             damage=damage,
             **_material(s),
         )
-    bridge = modal_bridge(fe, damping_ratio=b["damping_ratio"], modes=b["modes"])
-    return crossing(
-        bridge,
-        speed=s["vehicle"]["speed"],
-        approach=s["road"]["approach"],
-        dt=s["measurement"]["dt"],
-        track=track,
-        acceleration=s["vehicle"]["acceleration"],
-        exit=s["road"]["exit"],
-    )
+    return fe
 
 
 def scenario_carpet(s: Mapping, *, seed) -> Carpet | None:

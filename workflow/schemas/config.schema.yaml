@@ -62,6 +62,14 @@ properties:
             minimum: 0.0
             exclusiveMaximum: 1.0
             default: 0.03
+          damaged_damping:
+            description: 'Damaged bridge''s Rayleigh damping: refit = alpha, beta fitted again
+              on its modes 1-2; healthy = the healthy bridge''s alpha, beta, C = alpha M +
+              beta K_damaged (unverified: the paper does not say).'
+            enum:
+            - refit
+            - healthy
+            default: refit
           poisson:
             description: Poisson ratio of the plate (low confidence).
             type: number
