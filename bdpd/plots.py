@@ -26,6 +26,15 @@ LABELS = {
     "ishigami": "Ishigami f",
 }
 SCALE = {"ishigami": 1.0}
+INDEX_WORDS = {
+    "bdpd_peak": "peak |BDPD|",
+    "matched": "matched-filter amplitude",
+}
+"""Damage indices of a detection study (:data:`bdpd.detection.INDICES`) in words."""
+
+
+def _index_words(index) -> str:
+    return INDEX_WORDS.get(str(index), str(index))
 
 
 def _save(fig, path) -> str:
@@ -223,11 +232,20 @@ def draw_detection(
                     label=f"{100 * d:.0f} %",
                 )
             ax.plot([0, 1], [0, 1], color="0.6", ls=":", lw=0.8)
-            ax.set_title(f"{index}, {n} pass(es)", fontsize="small")
+            ax.set_title(
+                f"{_index_words(index)}\n{n} pass{'es' if n != 1 else ''} per state",
+                fontsize="small",
+            )
             ax.set_xlabel("false-alarm rate")
-            ax.set_ylabel("POD")
+            ax.set_ylabel("probability of detection")
     axes[0][-1].legend(title="crack depth", fontsize="x-small")
+    fig.suptitle(
+        "Probability of detection against false-alarm rate (ROC),\n"
+        "per damage index and number of passes per state"
+    )
+    fig.tight_layout()
     written.append(_save(fig, outputs["roc"]))
+    far = f"{100 * float(ds.attrs['false_alarm_target']):g} %"
 
     fig, axes = plt.subplots(
         1, len(indices), figsize=(4.5 * len(indices), 3.6), squeeze=False
@@ -243,12 +261,15 @@ def draw_detection(
             )
         ax.axhline(float(ds.attrs["pod_target"]), color="k", ls="--", lw=0.8)
         ax.set_xlabel("crack depth [% of H]")
-        ax.set_ylabel(
-            f"POD at {100 * float(ds.attrs['false_alarm_target']):.0f} % false alarms"
-        )
-        ax.set_title(index)
+        ax.set_ylabel("probability of detection")
+        ax.set_title(_index_words(index))
         ax.set_ylim(0, 1.02)
     axes[0][-1].legend(title="passes per state", fontsize="x-small")
+    fig.suptitle(
+        f"Probability of detection against crack depth\n"
+        f"(alarm threshold for a {far} false-alarm rate; dashed: target)"
+    )
+    fig.tight_layout()
     written.append(_save(fig, outputs["pod_depth"]))
 
     fig, axes = plt.subplots(
@@ -265,9 +286,14 @@ def draw_detection(
         ax.axhline(float(ds.attrs["pod_target"]), color="k", ls="--", lw=0.8)
         ax.set_xscale("log", base=2)
         ax.set_xlabel("passes per state")
-        ax.set_ylabel("POD")
-        ax.set_title(index)
+        ax.set_ylabel("probability of detection")
+        ax.set_title(_index_words(index))
         ax.set_ylim(0, 1.02)
     axes[0][-1].legend(title="crack depth", fontsize="x-small")
+    fig.suptitle(
+        f"Probability of detection against the number of passes per state\n"
+        f"(alarm threshold for a {far} false-alarm rate; dashed: target)"
+    )
+    fig.tight_layout()
     written.append(_save(fig, outputs["pod_passes"]))
     return written

@@ -31,6 +31,7 @@ from conftest import copy_run  # noqa: E402
 from bdpd.figures import FIGURES, study_name  # noqa: E402
 from bdpd.figures.data import DATA, figure_data, paper_band_name  # noqa: E402
 from bdpd.figures.draw import DRAW, draw  # noqa: E402
+from bdpd.figures.draw.style import BDPD_LABEL  # noqa: E402
 from bdpd.pipeline.versions import PARTS, code_part, code_version, is_drawing_code  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
@@ -202,10 +203,23 @@ def test_drawing_puts_data_on_labelled_axes(run, fig):
             ]
         for ax in figure.axes:
             if ax.get_label() == "<colorbar>":
-                assert ax.get_ylabel().endswith("[mm]")
+                assert (ax.get_xlabel() + ax.get_ylabel()).endswith("[mm]")
+        for ax in axes:  # every BDPD axis states the sign convention
+            if ax.get_ylabel().startswith("BDPD"):
+                assert ax.get_ylabel() == BDPD_LABEL, (fig, ax.get_ylabel())
         assert figure.get_suptitle().startswith("Fig. ")
     finally:
         plt.close(figure)
+
+
+def test_bdpd_sign_convention_softer_bridge_is_negative(run):
+    """The labels' claim: positive up, so a cracked (softer) bridge sags more and its
+    BDPD is dominated by a negative quasi-static part (Fig. 7, deepest crack)."""
+    ds = data(run, "fig07")
+    deepest = ds.sel(depth=float(ds.depth.max()))
+    for i in range(ds.sizes["panel"]):
+        curve = deepest.bdpd.isel(panel=i).values
+        assert curve.min() < 0 and -curve.min() > 2 * max(curve.max(), 0.0)
 
 
 def test_curves_are_the_studies_curves(run):

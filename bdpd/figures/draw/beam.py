@@ -5,6 +5,7 @@ import xarray as xr
 from matplotlib.figure import Figure
 
 from bdpd.figures.draw.style import (
+    BDPD_LABEL,
     MM,
     along_bridge,
     crack,
@@ -65,7 +66,7 @@ def fig13_draw(ds: xr.Dataset) -> Figure:
     ax.plot(x, ds.ap_true.sel(depth=0.0).values * MM, color="k", lw=0.8, ls="--")
     span = float(ds.attrs["span"])
     along_bridge(ax, ds, span, ylabel="apparent profile [mm]")
-    along_bridge(bx, ds, span, ylabel="BDPD [mm]")
+    along_bridge(bx, ds, span, ylabel=BDPD_LABEL)
     ax.set_title("(a) APs, zero initial conditions", loc="left")
     bx.set_title(
         f"(b) BDPD: max change {ds.attrs['max_bdpd_change_m']:.1e} m", loc="left"

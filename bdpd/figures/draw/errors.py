@@ -7,6 +7,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from bdpd.figures.draw.style import (
+    BDPD_LABEL,
     MM,
     along_bridge,
     band_panel,
@@ -61,7 +62,7 @@ def fig14_draw(ds: xr.Dataset) -> Figure:
     )
     span = float(ds.attrs["span"])
     for a in (ax, bx):
-        along_bridge(a, ds, span, ylabel="BDPD [mm]")
+        along_bridge(a, ds, span, ylabel=BDPD_LABEL)
     mult = ", ".join(
         f"{SYMBOLS.get(str(p), p)} ×{m:.2f}"
         for p, m in zip(ds.property.values, ds.multiplier.values, strict=True)

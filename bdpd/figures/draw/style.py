@@ -30,6 +30,10 @@ PANEL_LETTERS = "abcdefghij"
 MM = 1e3
 """Metres to millimetres: every length on a figure's y axis is drawn in mm."""
 
+BDPD_LABEL = "BDPD, positive up\n(softer bridge: < 0) [mm]"
+"""y label of every BDPD axis: the sign convention (vertical positive up, so the
+quasi-static part of a softer bridge's BDPD = AP(damaged) - AP(healthy) is negative)."""
+
 RC_PARAMS = {
     "font.size": 9,
     "axes.titlesize": 9,
@@ -194,7 +198,7 @@ def curve_panels(ds: xr.Dataset, *, titles: Sequence[str], with_band: bool = Fal
                 band(ax, x, sel.bdpd_quantile, color=c, alpha=0.15)
                 ax.plot(x, sel.bdpd_true.values * MM, color=c, lw=0.7, ls="--")
             ax.plot(x, sel.bdpd.values * MM, color=c, lw=1.2)
-        along_bridge(ax, ds, float(ds.span.values[i]), ylabel="BDPD [mm]")
+        along_bridge(ax, ds, float(ds.span.values[i]), ylabel=BDPD_LABEL)
         ax.set_title(f"({PANEL_LETTERS[i]}) {titles[i]}", loc="left")
     return fig, axes, depths, colours
 

@@ -6,6 +6,7 @@ import xarray as xr
 from matplotlib.figure import Figure
 
 from bdpd.figures.draw.style import (
+    BDPD_LABEL,
     MM,
     along_bridge,
     band,
@@ -73,7 +74,8 @@ def fig16_draw(ds: xr.Dataset) -> Figure:
         rasterized=True,
     )
     ax.grid(False)
-    cb = fig.colorbar(mesh, ax=ax, pad=0.02)
+    # horizontal, under panel (a): a vertical bar's label crowded panel (b)
+    cb = fig.colorbar(mesh, ax=ax, location="bottom", shrink=0.8, aspect=40)
     cb.set_label("road elevation [mm]")
     lo, hi = ds.interval.values
     ax.axhline(ds.attrs["nominal_track_m"], color="k", lw=0.9)
@@ -123,7 +125,7 @@ def fig17_draw(ds: xr.Dataset) -> Figure:
     )
     span = float(ds.attrs["span"])
     for a in (ax, bx):
-        along_bridge(a, ds, span, ylabel="BDPD [mm]")
+        along_bridge(a, ds, span, ylabel=BDPD_LABEL)
     ax.set_title(f"(a) one position per AP, {span:g} m {ds.attrs['model']}", loc="left")
     bx.legend(loc="lower left", fontsize=7)
     extra = [dashed("true bridge displacement difference")]
