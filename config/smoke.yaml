@@ -77,7 +77,7 @@ studies:
     replicates: 3
     chunk_size: 64
     levels:
-      damage.width: [thirtieth-30, tenth-10]
+      damage.width: [thirtieth-30, tenth-10, third-3]
       damage.depth: [0.0, 0.5]
   paper_wander:
     design: monte_carlo

@@ -75,7 +75,7 @@ EXPECTED = {
         "bdpd_no_wander": ("x",),
     },
 }
-THREE_PANELS = ("fig07", "fig09", "fig10", "fig11", "fig12")
+THREE_PANELS = ("fig07", "fig09", "fig10", "fig11")
 
 
 def snakemake(workdir, *args, repo=REPO, timeout=900):
@@ -190,9 +190,10 @@ def test_drawing_puts_data_on_labelled_axes(run, fig):
             for label in (ax.get_xlabel(), ax.get_ylabel()):
                 assert "[" in label and label.endswith("]"), (fig, label)
             assert ax.get_title(loc="left"), fig
-        if fig in THREE_PANELS:
+        if fig in THREE_PANELS or fig == "fig12":
             titles = [ax.get_title(loc="left") for ax in axes]
-            assert [t[:3] for t in titles] == ["(a)", "(b)", "(c)"], titles
+            letters = ["(a)", "(b)", "(c)"] + (["(d)"] if fig == "fig12" else [])
+            assert [t[:3] for t in titles] == letters, titles
         if "depth" in ds.dims:
             # one legend entry per damage level (crack depth), in %
             (legend,) = figure.legends
@@ -252,7 +253,21 @@ def test_curves_are_the_studies_curves(run):
 
 def test_noise_figure_shows_a_realisation_and_the_band(run):
     ds = data(run, "fig12")
-    assert ds.sizes["panel"] == 3
+    # (a) beam, (b) B/3 over the first third (the text's reading of the caption),
+    # (c) B/10 over the first tenth, (d) the caption read literally (B/30), a variant
+    assert list(ds.panel.values)[1:] == [
+        f"plate, {w}" for w in ("third-3", "tenth-10", "thirtieth-30")
+    ]
+    assert list(ds.reading.values) == [
+        "paper",
+        "the text's reading",
+        "paper",
+        "variant: caption read literally",
+    ]
+    # nested strips at the far edge, B/3 > B/10 > B/30: less stiffness lost, smaller
+    # noise-free BDPD
+    peaks = ds.true_peak.sel(depth=0.5).values[1:]
+    assert peaks[0] > peaks[1] > peaks[2] > 0, peaks
     assert int(ds["count"].sel(depth=0.5).min()) == 3  # replicates per curve
     q = ds.bdpd_quantile.sel(depth=0.5)
     assert np.all(q.sel(quantile=0.05) <= q.sel(quantile=0.95) + 1e-15)

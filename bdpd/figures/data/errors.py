@@ -25,6 +25,28 @@ from bdpd.figures.data.common import (
 from bdpd.figures.registry import FIGURES
 from bdpd.study import factor_names
 
+FIG12_READINGS = {
+    "third-3": "the text's reading",
+    "tenth-10": "paper",
+    "thirtieth-30": "variant: caption read literally",
+}
+"""How each plate band of Fig. 12 reads the paper. The caption of panel (b) says
+"damage width equal to '1/30B' at first one-third"; the text (§6) studies only B, B/3
+and B/10 damage, and panel (c) ("'1/10B' at first one tenth") repeats Fig. 11a, so
+panel (b) is read as Fig. 10a's B/3 crack over the first third (``third-3``, a
+"1/3B" misprinted "1/30B"); the literal caption, a B/30 strip at the start of the
+first third (``thirtieth-30``, at the far edge y = B), is kept as a labelled variant."""
+FIG12_PAPER_PANELS = ("third-3", "tenth-10")
+"""The bands of the paper's panels (b) and (c) under the text's reading."""
+
+
+def fig12_widths(widths) -> list[str]:
+    """The plate bands of Fig. 12 in panel order: the paper's panels (b) ``third-3``
+    and (c) ``tenth-10`` first, then any other band of the study (the variants)."""
+    widths = [str(w) for w in widths]
+    first = [w for w in FIG12_PAPER_PANELS if w in widths]
+    return first + [w for w in widths if w not in first]
+
 
 def fig12_data(src: FigureSources) -> xr.Dataset:
     """Fig. 12 a-c: noisy signals; (a) the beam study, (b, c) the plate study's bands.
@@ -37,9 +59,10 @@ def fig12_data(src: FigureSources) -> xr.Dataset:
         src.studies["paper_noise_plate"],
     )
     beam = curves(src.inputs["beam"], beam_study, src.defaults, [{}], ["10 m beam"])
-    widths = levels(plate_study, "damage.width") or [
-        base_scenario(plate_study, src.defaults)["damage"]["width"]
-    ]
+    widths = fig12_widths(
+        levels(plate_study, "damage.width")
+        or [base_scenario(plate_study, src.defaults)["damage"]["width"]]
+    )
     plate = curves(
         src.inputs["plate"],
         plate_study,
@@ -63,6 +86,7 @@ def fig12_data(src: FigureSources) -> xr.Dataset:
         "panel",
         ["1-D beam"] + [paper_band_name(w) for w in widths],
     )
+    ds["reading"] = ("panel", ["paper"] + [FIG12_READINGS.get(w, "") for w in widths])
     # noise-induced spread relative to the signal, per panel and depth
     spread = (
         ds.bdpd_quantile.sel(quantile=0.95) - ds.bdpd_quantile.sel(quantile=0.05)

@@ -31,10 +31,13 @@ SYMBOLS = {
 def fig12_draw(ds: xr.Dataset) -> Figure:
     """Fig. 12 a-c: one noisy realisation per depth, the 5-95 % band of the
     replicates and the noise-free BDPD (dashed)."""
-    titles = [
-        str(p) if i == 0 else f"{p} ({ds.paper_name.values[i]})"
-        for i, p in enumerate(ds.panel.values)
-    ]
+    titles = []
+    for i, p in enumerate(ds.panel.values):
+        reading = str(ds.reading.values[i]) if "reading" in ds else "paper"
+        t = str(p) if i == 0 else f"{p} ({ds.paper_name.values[i]})"
+        if reading not in ("paper", ""):
+            t += f"\n{reading}"
+        titles.append(t)
     fig, _, depths, colours = curve_panels(ds, titles=titles, with_band=True)
     return finish(
         fig,
