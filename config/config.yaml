@@ -126,9 +126,17 @@ studies:
     replicates: 50
     chunk_size: 550                 # one job per band: each crossing built once
     levels:
-      # B/30 at the far edge (Fig. 12b as captioned: variant), first tenth (12c), B/3
-      # over the first third (12b as the text reads it; last: earlier rows keep seeds)
-      damage.width: [thirtieth-30, tenth-10, third-3]
+      damage.width: [thirtieth-30, tenth-10]  # B/30 at the far edge (12b as captioned: a variant); first tenth (12c)
+      damage.depth: [0.0, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45, 0.50]
+
+  paper_noise_third:                # Fig. 12b as the text reads it: B/3 over the first third
+    design: cartesian
+    bridge: {model: plate, elements: 20}   # the paper's 10 x 20 mesh (20 along the span)
+    measurement: {snr_db: 60.0}
+    replicates: 50
+    chunk_size: 550
+    levels:
+      damage.width: [third-3]
       damage.depth: [0.0, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45, 0.50]
 
   paper_wander:                     # Fig. 15-17: 10 m plate, each pass at its own position

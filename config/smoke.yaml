@@ -77,7 +77,16 @@ studies:
     replicates: 3
     chunk_size: 64
     levels:
-      damage.width: [thirtieth-30, tenth-10, third-3]
+      damage.width: [thirtieth-30, tenth-10]
+      damage.depth: [0.0, 0.5]
+  paper_noise_third:
+    design: cartesian
+    bridge: {model: plate, elements: 10, elements_y: 4}
+    measurement: {snr_db: 60.0}
+    replicates: 3
+    chunk_size: 64
+    levels:
+      damage.width: [third-3]
       damage.depth: [0.0, 0.5]
   paper_wander:
     design: monte_carlo

@@ -44,6 +44,7 @@ WORKFLOW = ("Snakefile", "workflow", "profiles", "config", "bdpd")
 EXPECTED = {
     "fig05": {"ap": ("depth", "x"), "road": ("x",)},
     "fig07": {"bdpd": ("panel", "depth", "x"), "position": ("panel", "x")},
+    "fig08": {"band": ("strip", "edge"), "crack_zone": ("edge",)},
     "fig09": {"bdpd": ("panel", "depth", "x"), "position": ("panel", "x")},
     "fig10": {"bdpd": ("panel", "depth", "x"), "band": ("panel", "edge")},
     "fig11": {"bdpd": ("panel", "depth", "x"), "band": ("panel", "edge")},
@@ -211,6 +212,26 @@ def test_drawing_puts_data_on_labelled_axes(run, fig):
         assert figure.get_suptitle().startswith("Fig. ")
     finally:
         plt.close(figure)
+
+
+def test_deck_plan_is_the_codes_geometry(run):
+    """Fig. 8: the strips tile the deck, the track lies in the paper's "last third"
+    (our reading: counted from y = B), which is our third-1, and the mesh is the
+    study's."""
+    ds = data(run, "fig08")
+    b = ds.attrs["deck_width_m"]
+    for kind, n in (("third", 3), ("tenth", 10)):
+        edges = np.array(
+            [ds.band.sel(strip=f"{kind}-{k}").values for k in range(1, n + 1)]
+        )
+        np.testing.assert_allclose(edges[:, 1] - edges[:, 0], b / n, rtol=1e-12)
+        np.testing.assert_allclose([edges[0, 0], edges[-1, 1]], [0.0, b], atol=1e-12)
+    y0, y1 = ds.band.sel(strip="third-1").values
+    assert y0 <= ds.attrs["track_m"] <= y1
+    assert str(ds.paper_name.sel(strip="third-1").values) == "last third"
+    plate = validated("paper_plate")["bridge"]
+    assert ds.sizes["node_x"] == plate["elements"] + 1
+    assert ds.attrs["crack_m"] == pytest.approx(0.7 * ds.attrs["span_m"])
 
 
 def test_bdpd_sign_convention_softer_bridge_is_negative(run):

@@ -81,6 +81,13 @@ FIGURES: dict[str, FigureSpec] = {
             [("beam", "beam_damage", "samples")],
         ),
         _spec(
+            "fig08",
+            "8",
+            "plan of the plate deck: mesh, wheel track, damaged strips",
+            [],
+            extra=["paper_plate"],  # its definition only: span, mesh, track, crack
+        ),
+        _spec(
             "fig09",
             "9",
             "BDPD of the plate bridges, full-width crack",
@@ -105,6 +112,7 @@ FIGURES: dict[str, FigureSpec] = {
             [
                 ("beam", "paper_noise_beam", "samples"),
                 ("plate", "paper_noise_plate", "samples"),
+                ("third", "paper_noise_third", "samples"),
             ],
         ),
         _spec(

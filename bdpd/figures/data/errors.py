@@ -49,38 +49,48 @@ def fig12_widths(widths) -> list[str]:
 
 
 def fig12_data(src: FigureSources) -> xr.Dataset:
-    """Fig. 12 a-c: noisy signals; (a) the beam study, (b, c) the plate study's bands.
+    """Fig. 12 a-d: noisy signals; (a) the beam study, (b)-(d) the plate bands of
+    ``paper_noise_third`` (B/3, the text's reading of panel b) and
+    ``paper_noise_plate`` (B/10 of panel c, and the B/30 variant), see
+    :data:`FIG12_READINGS`.
 
     Per depth: the first replicate (the realisation shown, as in the paper) and the
     5-95 % band over all replicates, with the noise-free truth.
     """
-    beam_study, plate_study = (
-        src.studies["paper_noise_beam"],
-        src.studies["paper_noise_plate"],
-    )
+    beam_study = src.studies["paper_noise_beam"]
     beam = curves(src.inputs["beam"], beam_study, src.defaults, [{}], ["10 m beam"])
-    widths = fig12_widths(
-        levels(plate_study, "damage.width")
-        or [base_scenario(plate_study, src.defaults)["damage"]["width"]]
-    )
-    plate = curves(
-        src.inputs["plate"],
-        plate_study,
-        src.defaults,
-        [{"damage.width": w} for w in widths],
-        [f"plate, {w}" for w in widths],
-    )
+    plates = {}  # band -> its curves, from either plate study
+    for key, role in (("plate", "paper_noise_plate"), ("third", "paper_noise_third")):
+        study = src.studies[role]
+        bands = levels(study, "damage.width") or [
+            base_scenario(study, src.defaults)["damage"]["width"]
+        ]
+        for w in map(str, bands):
+            plates[w] = curves(
+                src.inputs[key],
+                study,
+                src.defaults,
+                [{"damage.width": w}],
+                [f"plate, {w}"],
+            )
+    widths = fig12_widths(plates)
+    plate = xr.concat([plates[w] for w in widths], dim="panel", join="outer")
     ds = xr.concat([beam, plate], dim="panel", join="outer")
     ds["count"] = ds["count"].fillna(0).astype(int)
     ds.attrs = {}
     ds.attrs.update(figure_attrs(FIGURES["fig12"], src))
     snr = {
         n: base_scenario(src.studies[n], src.defaults)["measurement"]["snr_db"]
-        for n in ("paper_noise_beam", "paper_noise_plate")
+        for n in ("paper_noise_beam", "paper_noise_plate", "paper_noise_third")
     }
     ds.attrs["snr_db"] = json.dumps(snr)
     ds.attrs["damage_at"] = float(
         base_scenario(beam_study, src.defaults)["damage"]["at"]
+    )
+    ds.attrs["readings"] = (
+        "panel b: B/3 over the first third (third-3), the text's reading of the "
+        "caption's '1/30B at first one-third'; the last panel, thirtieth-30, reads the "
+        "caption literally (a variant)"
     )
     ds["paper_name"] = (
         "panel",

@@ -85,3 +85,70 @@ def fig10_data(src: FigureSources) -> xr.Dataset:
 def fig11_data(src: FigureSources) -> xr.Dataset:
     """Fig. 11 a-c: the ``tenth-K`` bands of ``paper_plate`` (10 m), in config order."""
     return band_figure("fig11", "tenth", src)
+
+
+FIG08_BANDS = (
+    *(f"third-{k}" for k in (1, 2, 3)),
+    *(f"tenth-{k}" for k in range(1, 11)),
+    "thirtieth-30",
+)
+"""The damage strips Fig. 8 shows: the thirds and tenths of Figs. 10-11 and the B/30
+strip of Fig. 12's variant."""
+
+
+def fig08_data(src: FigureSources) -> xr.Dataset:
+    """Fig. 8: plan of the 10 m plate deck from the code's own geometry.
+
+    The FE mesh (node lines), the wheel track at ``road.track`` B from the edge y = 0,
+    the crack at ``damage.at`` L with its taper (1.5 H each side), and every strip of
+    :data:`FIG08_BANDS` with our name (counted from y = 0, as :func:`bdpd.plate.
+    plate_damage` does) and the paper's name under our reading (counted from y = B,
+    :func:`paper_band_name`): the numbering question in one picture.
+    """
+    from bdpd.damage import sinha_crack
+    from bdpd.scenario import bridge_fe
+
+    study = src.studies["paper_plate"]
+    base = base_scenario(study, src.defaults)
+    span = pick_span(study, base)
+    s = {k: dict(v) for k, v in base.items()}
+    s["bridge"]["span"] = span
+    fe = bridge_fe(s, damaged=False)  # the plate model the studies build
+    nodes = fe.node_coordinates
+    section = table2_section(span)
+    crack = sinha_crack(
+        0.5, span=span, section_depth=section.depth, at=base["damage"]["at"]
+    )
+    bands = np.array([band_interval(w, span) for w in FIG08_BANDS])
+    ds = xr.Dataset(
+        {
+            "node_x": ("node_x", np.unique(nodes[:, 0]), cf_attrs("m", "mesh lines x")),
+            "node_y": ("node_y", np.unique(nodes[:, 1]), cf_attrs("m", "mesh lines y")),
+            "band": (
+                ("strip", "edge"),
+                bands,
+                cf_attrs("m", "damaged strip across the deck, from the edge y = 0"),
+            ),
+            "paper_name": ("strip", [paper_band_name(w) for w in FIG08_BANDS]),
+            "crack_zone": (
+                "edge",
+                [
+                    crack.position - crack.half_length,
+                    crack.position + crack.half_length,
+                ],
+                cf_attrs("m", "crack taper: EI reduced over x in this interval"),
+            ),
+        },
+        coords={"strip": list(FIG08_BANDS), "edge": ["y0", "y1"]},
+    )
+    ds.attrs.update(figure_attrs(FIGURES["fig08"], src))
+    ds.attrs.update(
+        span_m=float(fe.length),
+        deck_width_m=float(fe.width),
+        track_m=float(base["road"]["track"] * fe.width),
+        track_fraction=float(base["road"]["track"]),
+        crack_m=float(crack.position),
+        elements_x=int(fe.elements_x),
+        elements_y=int(fe.elements_y),
+    )
+    return ds

@@ -19,6 +19,7 @@ from bdpd.figures.draw.style import DPI, save_figure
 DRAW: dict[str, Callable[[xr.Dataset], Figure]] = {
     "fig05": beam.fig05_draw,
     "fig07": beam.fig07_draw,
+    "fig08": plate.fig08_draw,
     "fig09": plate.fig09_draw,
     "fig10": plate.fig10_draw,
     "fig11": plate.fig11_draw,

@@ -8,6 +8,7 @@ from matplotlib.figure import Figure
 from bdpd.figures.draw.style import (
     curve_panels,
     finish,
+    panels,
 )
 
 
@@ -50,3 +51,106 @@ def fig10_draw(ds: xr.Dataset) -> Figure:
 
 
 fig11_draw = fig10_draw
+
+
+LABEL_BOX = {"facecolor": "white", "alpha": 0.75, "lw": 0, "pad": 0.6}
+
+
+def _deck(ax: Axes, ds: xr.Dataset) -> tuple[float, float]:
+    """Deck outline, mesh lines, crack taper, wheel track and edges; returns (L, B)."""
+    span, b = float(ds.attrs["span_m"]), float(ds.attrs["deck_width_m"])
+    for x in ds.node_x.values:
+        ax.plot([x, x], [0, b], color="0.8", lw=0.4, zorder=1)
+    for y in ds.node_y.values:
+        ax.plot([0, span], [y, y], color="0.8", lw=0.4, zorder=1)
+    x0, x1 = ds.crack_zone.values
+    ax.axvspan(x0, x1, color="0.6", alpha=0.25, lw=0, zorder=0)
+    ax.axvline(float(ds.attrs["crack_m"]), color="0.3", ls=":", lw=1.0)
+    track = float(ds.attrs["track_m"])
+    ax.plot([0, span], [track, track], color="k", lw=1.6, zorder=4)
+    ax.annotate(
+        "",
+        xy=(0.22 * span, track),
+        xytext=(0.04 * span, track),
+        arrowprops={"arrowstyle": "->", "lw": 1.2},
+        zorder=5,
+    )
+    ax.text(
+        0.01 * span,
+        track - 0.02 * b,
+        f"wheel track y = {ds.attrs['track_fraction']:g} B = {track:.2f} m",
+        fontsize=6.5,
+        va="top",
+        zorder=7,
+        bbox=LABEL_BOX,
+    )
+    ax.text(
+        x1 + 0.01 * span,
+        -0.02 * b,
+        f"crack at {ds.attrs['crack_m']:g} m,\ntaper ±1.5 H (grey)",
+        fontsize=6,
+        va="top",
+    )
+    ax.set_xlim(0, span)
+    ax.set_ylim(-0.16 * b, 1.12 * b)
+    ax.set_xlabel("x along the bridge [m]")
+    ax.set_ylabel("y across the deck [m]")
+    ax.grid(False)
+    for y, text in (
+        (0.0, "edge y = 0: our strips (third-K, tenth-K) counted from here"),
+        (b, "edge y = B: the paper's first strip (our reading)"),
+    ):
+        ax.text(
+            0.01 * span,
+            y - 0.02 * b if y == 0 else y + 0.02 * b,
+            text,
+            fontsize=6,
+            va="top" if y == 0 else "bottom",
+            color="C0",
+        )
+    return span, b
+
+
+def fig08_draw(ds: xr.Dataset) -> Figure:
+    """Fig. 8: plan of the deck with (a) the thirds and (b) the tenths and the B/30
+    strip, each named by the code (``third-K``, from y = 0) and by the paper under our
+    reading (from y = B)."""
+    fig, (ax, bx) = panels(2, width=5.0, height=3.4)
+    strips = [str(s) for s in ds.strip.values]
+    for axis, kind in ((ax, "third"), (bx, "tenth")):
+        span, b = _deck(axis, ds)
+        chosen = [s for s in strips if s.startswith(kind + "-")]
+        for j, s in enumerate(chosen):
+            y0, y1 = ds.band.sel(strip=s).values
+            axis.axhspan(y0, y1, color=f"C{1 + j % 3}", alpha=0.18, lw=0)
+            name = str(ds.paper_name.sel(strip=s).values)
+            label = f"{s} = paper's {name}" if kind == "third" else f"{s}: {name}"
+            axis.text(
+                0.3 * span,
+                0.5 * (y0 + y1),
+                label,
+                fontsize=6.5 if kind == "third" else 5.5,
+                va="center",
+                zorder=6,
+                bbox=LABEL_BOX,
+            )
+    if "thirtieth-30" in strips:
+        y0, y1 = ds.band.sel(strip="thirtieth-30").values
+        bx.axhspan(y0, y1, xmin=0.6, xmax=0.8, color="C4", alpha=0.8, lw=0)
+        bx.text(
+            0.81 * span,
+            y0,
+            "thirtieth-30 (B/30, Fig. 12 variant)",
+            fontsize=5.5,
+            va="bottom",
+            color="C4",
+        )
+    ex, ey = ds.attrs["elements_x"], ds.attrs["elements_y"]
+    ax.set_title(f"(a) thirds of B; mesh {ex} × {ey} elements", loc="left")
+    bx.set_title("(b) tenths of B and the B/30 strip", loc="left")
+    fig.suptitle(
+        f"Fig. {ds.attrs['paper_figure']} (regenerated): {ds.attrs['title']} "
+        f"({span:g} m, B = {b:.2f} m)",
+        fontsize=10,
+    )
+    return fig
