@@ -234,6 +234,22 @@ def test_deck_plan_is_the_codes_geometry(run):
     assert ds.attrs["crack_m"] == pytest.approx(0.7 * ds.attrs["span_m"])
 
 
+@pytest.mark.parametrize("fig", ["fig10", "fig11"])
+def test_band_figures_share_one_scale_and_state_both_metrics(run, fig):
+    ds = data(run, fig)
+    figure = draw(ds)
+    try:
+        axes = [ax for ax in figure.axes if ax.get_ylabel()]
+        assert len({ax.get_ylim() for ax in axes}) == 1
+        top = float(ds.depth.max())
+        for i, ax in enumerate(axes):
+            near = float(ds.bdpd_zone_peak.isel(panel=i).sel(depth=top)) * 1e3
+            texts = " ".join(t.get_text() for t in ax.texts)
+            assert f"near crack {near:.3f} mm" in texts, texts
+    finally:
+        plt.close(figure)
+
+
 def test_bdpd_sign_convention_softer_bridge_is_negative(run):
     """The labels' claim: positive up, so a cracked (softer) bridge sags more and its
     BDPD is dominated by a negative quasi-static part (Fig. 7, deepest crack)."""

@@ -23,8 +23,8 @@ from bdpd.study import open_dataset
 
 DATA: dict[str, Callable[[FigureSources], xr.Dataset]] = {
     "fig05": beam.fig05_data,
-    "fig08": plate.fig08_data,
     "fig07": beam.fig07_data,
+    "fig08": plate.fig08_data,
     "fig09": plate.fig09_data,
     "fig10": plate.fig10_data,
     "fig11": plate.fig11_data,

@@ -6,6 +6,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from bdpd.figures.draw.style import (
+    MM,
     curve_panels,
     finish,
     panels,
@@ -43,10 +44,25 @@ def deck_inset(ax: Axes, ds: xr.Dataset, i: int) -> None:
 
 
 def fig10_draw(ds: xr.Dataset) -> Figure:
-    """Figs. 10 and 11 a-c: BDPD per damage band, with a plan of the deck."""
-    fig, axes, depths, colours = curve_panels(ds, titles=band_titles(ds))
+    """Figs. 10 and 11 a-c: BDPD per damage band on one y scale, with a plan of the
+    deck and, at the deepest crack, both metrics: max |BDPD| within 1.5 H of the crack
+    and over the span."""
+    fig, axes, depths, colours = curve_panels(ds, titles=band_titles(ds), sharey=True)
+    top = float(ds.depth.max())
     for i, ax in enumerate(axes):
         deck_inset(ax, ds, i)
+        near = float(ds.bdpd_zone_peak.isel(panel=i).sel(depth=top)) * MM
+        span = float(ds.bdpd_peak.isel(panel=i).sel(depth=top)) * MM
+        ax.text(
+            0.2,
+            0.04,
+            f"at {100 * top:g} %: near crack {near:.3f} mm\nover the span {span:.3f} mm",
+            transform=ax.transAxes,
+            ha="left",
+            va="bottom",
+            fontsize=6.5,
+            bbox=LABEL_BOX,
+        )
     return finish(fig, ds, depths, colours)
 
 

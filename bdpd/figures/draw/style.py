@@ -181,13 +181,20 @@ def band_panel(ax: Axes, ds: xr.Dataset, *, count: int, what: str) -> None:
     )
 
 
-def curve_panels(ds: xr.Dataset, *, titles: Sequence[str], with_band: bool = False):
+def curve_panels(
+    ds: xr.Dataset,
+    *,
+    titles: Sequence[str],
+    with_band: bool = False,
+    sharey: bool = False,
+):
     """One panel of BDPD curves per ``panel`` of ``ds`` (Figs. 7, 9-12), a line per
     crack depth > 0; with ``with_band``, also each depth's Monte Carlo band and its
-    noise-free truth (dashed). Returns (figure, axes, depths, colours)."""
+    noise-free truth (dashed); with ``sharey``, one y scale for all panels. Returns
+    (figure, axes, depths, colours)."""
     depths = [d for d in ds.depth.values if d > 0]
     colours = depth_colours(depths)
-    fig, axes = panels(ds.sizes["panel"])
+    fig, axes = panels(ds.sizes["panel"], sharey=sharey)
     for i, ax in enumerate(axes):
         x = ds.position.isel(panel=i).values
         for d, c in zip(depths, colours, strict=True):
