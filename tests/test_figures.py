@@ -215,9 +215,9 @@ def test_drawing_puts_data_on_labelled_axes(run, fig):
 
 
 def test_deck_plan_is_the_codes_geometry(run):
-    """Fig. 8: the strips tile the deck, the track lies in the paper's "last third"
-    (our reading: counted from y = B), which is our third-1, and the mesh is the
-    study's."""
+    """Fig. 8: the strips tile the deck; the 0.35 B track runs just outside our
+    third-1 = [0, B/3] (by B/60), "close to the last third" as the paper says only if
+    its last third is our third-1 (counted from y = B); the mesh is the study's."""
     ds = data(run, "fig08")
     b = ds.attrs["deck_width_m"]
     for kind, n in (("third", 3), ("tenth", 10)):
@@ -227,7 +227,7 @@ def test_deck_plan_is_the_codes_geometry(run):
         np.testing.assert_allclose(edges[:, 1] - edges[:, 0], b / n, rtol=1e-12)
         np.testing.assert_allclose([edges[0, 0], edges[-1, 1]], [0.0, b], atol=1e-12)
     y0, y1 = ds.band.sel(strip="third-1").values
-    assert y0 <= ds.attrs["track_m"] <= y1
+    assert y1 < ds.attrs["track_m"] < y1 + 0.02 * b
     assert str(ds.paper_name.sel(strip="third-1").values) == "last third"
     plate = validated("paper_plate")["bridge"]
     assert ds.sizes["node_x"] == plate["elements"] + 1
