@@ -32,7 +32,7 @@ from bdpd.beam import table2_section
 from bdpd.difference import INDICATORS, bdpd, indicators
 from bdpd.inversion import apparent_profile
 from bdpd.measurement import MeasuredPass, measure_pass
-from bdpd.modal import ModalBridge, modal_bridge
+from bdpd.modal import BridgeFE, ModalBridge, modal_bridge
 from bdpd.noise import add_channel_noise
 from bdpd.road import Carpet, SmoothProfile, iso8608_carpet
 from bdpd.simulation import beam_damage
@@ -628,7 +628,31 @@ def is_damaged(s: Mapping) -> bool:
 
 
 def build_bridge(s: Mapping, *, damaged: bool) -> ModalBridge:
-    """Healthy or damaged bridge of the scenario in modal coordinates."""
+    """Healthy or damaged bridge of the scenario in modal coordinates.
+
+    The damaged bridge's Rayleigh damping follows ``bridge.damaged_damping``
+    (:data:`bdpd.modal.DAMAGED_DAMPING`): ``"refit"`` fits alpha, beta on its own
+    modes 1 and 2, ``"healthy"`` keeps the healthy bridge's.
+    """
+    b = s["bridge"]
+    rayleigh = None
+    if damaged and b["damaged_damping"] == "healthy":
+        healthy = modal_bridge(
+            bridge_fe(s, damaged=False),
+            damping_ratio=b["damping_ratio"],
+            modes=b["modes"],
+        )
+        rayleigh = healthy.rayleigh
+    return modal_bridge(
+        bridge_fe(s, damaged=damaged),
+        damping_ratio=b["damping_ratio"],
+        modes=b["modes"],
+        rayleigh=rayleigh,
+    )
+
+
+def bridge_fe(s: Mapping, *, damaged: bool) -> BridgeFE:
+    """FE model (beam or plate) of the scenario's healthy or damaged bridge."""
     b, d = s["bridge"], s["damage"]
     depth = d["depth"] if damaged else 0.0
     if b["model"] == "beam":
@@ -680,7 +704,7 @@ def build_bridge(s: Mapping, *, damaged: bool) -> ModalBridge:
             damage=damage,
             **_material(s),
         )
-    return modal_bridge(fe, damping_ratio=b["damping_ratio"], modes=b["modes"])
+    return fe
 
 
 def build_crossing(

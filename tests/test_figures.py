@@ -31,6 +31,7 @@ from conftest import copy_run  # noqa: E402
 from bdpd.figures import FIGURES, study_name  # noqa: E402
 from bdpd.figures.data import DATA, figure_data, paper_band_name  # noqa: E402
 from bdpd.figures.draw import DRAW, draw  # noqa: E402
+from bdpd.figures.draw.style import BDPD_LABEL  # noqa: E402
 from bdpd.pipeline.versions import PARTS, code_part, code_version, is_drawing_code  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
@@ -43,6 +44,7 @@ WORKFLOW = ("Snakefile", "workflow", "profiles", "config", "bdpd")
 EXPECTED = {
     "fig05": {"ap": ("depth", "x"), "road": ("x",)},
     "fig07": {"bdpd": ("panel", "depth", "x"), "position": ("panel", "x")},
+    "fig08": {"band": ("strip", "edge"), "crack_zone": ("edge",)},
     "fig09": {"bdpd": ("panel", "depth", "x"), "position": ("panel", "x")},
     "fig10": {"bdpd": ("panel", "depth", "x"), "band": ("panel", "edge")},
     "fig11": {"bdpd": ("panel", "depth", "x"), "band": ("panel", "edge")},
@@ -74,7 +76,7 @@ EXPECTED = {
         "bdpd_no_wander": ("x",),
     },
 }
-THREE_PANELS = ("fig07", "fig09", "fig10", "fig11", "fig12")
+THREE_PANELS = ("fig07", "fig09", "fig10", "fig11")
 
 
 def snakemake(workdir, *args, repo=REPO, timeout=900):
@@ -189,9 +191,10 @@ def test_drawing_puts_data_on_labelled_axes(run, fig):
             for label in (ax.get_xlabel(), ax.get_ylabel()):
                 assert "[" in label and label.endswith("]"), (fig, label)
             assert ax.get_title(loc="left"), fig
-        if fig in THREE_PANELS:
+        if fig in THREE_PANELS or fig == "fig12":
             titles = [ax.get_title(loc="left") for ax in axes]
-            assert [t[:3] for t in titles] == ["(a)", "(b)", "(c)"], titles
+            letters = ["(a)", "(b)", "(c)"] + (["(d)"] if fig == "fig12" else [])
+            assert [t[:3] for t in titles] == letters, titles
         if "depth" in ds.dims:
             # one legend entry per damage level (crack depth), in %
             (legend,) = figure.legends
@@ -202,10 +205,59 @@ def test_drawing_puts_data_on_labelled_axes(run, fig):
             ]
         for ax in figure.axes:
             if ax.get_label() == "<colorbar>":
-                assert ax.get_ylabel().endswith("[mm]")
+                assert (ax.get_xlabel() + ax.get_ylabel()).endswith("[mm]")
+        for ax in axes:  # every BDPD axis states the sign convention
+            if ax.get_ylabel().startswith("BDPD"):
+                assert ax.get_ylabel() == BDPD_LABEL, (fig, ax.get_ylabel())
         assert figure.get_suptitle().startswith("Fig. ")
     finally:
         plt.close(figure)
+
+
+def test_deck_plan_is_the_codes_geometry(run):
+    """Fig. 8: the strips tile the deck; the 0.35 B track runs just outside our
+    third-1 = [0, B/3] (by B/60), "close to the last third" as the paper says only if
+    its last third is our third-1 (counted from y = B); the mesh is the study's."""
+    ds = data(run, "fig08")
+    b = ds.attrs["deck_width_m"]
+    for kind, n in (("third", 3), ("tenth", 10)):
+        edges = np.array(
+            [ds.band.sel(strip=f"{kind}-{k}").values for k in range(1, n + 1)]
+        )
+        np.testing.assert_allclose(edges[:, 1] - edges[:, 0], b / n, rtol=1e-12)
+        np.testing.assert_allclose([edges[0, 0], edges[-1, 1]], [0.0, b], atol=1e-12)
+    y0, y1 = ds.band.sel(strip="third-1").values
+    assert y1 < ds.attrs["track_m"] < y1 + 0.02 * b
+    assert str(ds.paper_name.sel(strip="third-1").values) == "last third"
+    plate = validated("paper_plate")["bridge"]
+    assert ds.sizes["node_x"] == plate["elements"] + 1
+    assert ds.attrs["crack_m"] == pytest.approx(0.7 * ds.attrs["span_m"])
+
+
+@pytest.mark.parametrize("fig", ["fig10", "fig11"])
+def test_band_figures_share_one_scale_and_state_both_metrics(run, fig):
+    ds = data(run, fig)
+    figure = draw(ds)
+    try:
+        axes = [ax for ax in figure.axes if ax.get_ylabel()]
+        assert len({ax.get_ylim() for ax in axes}) == 1
+        top = float(ds.depth.max())
+        for i, ax in enumerate(axes):
+            near = float(ds.bdpd_zone_peak.isel(panel=i).sel(depth=top)) * 1e3
+            texts = " ".join(t.get_text() for t in ax.texts)
+            assert f"near crack {near:.3f} mm" in texts, texts
+    finally:
+        plt.close(figure)
+
+
+def test_bdpd_sign_convention_softer_bridge_is_negative(run):
+    """The labels' claim: positive up, so a cracked (softer) bridge sags more and its
+    BDPD is dominated by a negative quasi-static part (Fig. 7, deepest crack)."""
+    ds = data(run, "fig07")
+    deepest = ds.sel(depth=float(ds.depth.max()))
+    for i in range(ds.sizes["panel"]):
+        curve = deepest.bdpd.isel(panel=i).values
+        assert curve.min() < 0 and -curve.min() > 2 * max(curve.max(), 0.0)
 
 
 def test_curves_are_the_studies_curves(run):
@@ -238,7 +290,21 @@ def test_curves_are_the_studies_curves(run):
 
 def test_noise_figure_shows_a_realisation_and_the_band(run):
     ds = data(run, "fig12")
-    assert ds.sizes["panel"] == 3
+    # (a) beam, (b) B/3 over the first third (the text's reading of the caption),
+    # (c) B/10 over the first tenth, (d) the caption read literally (B/30), a variant
+    assert list(ds.panel.values)[1:] == [
+        f"plate, {w}" for w in ("third-3", "tenth-10", "thirtieth-30")
+    ]
+    assert list(ds.reading.values) == [
+        "paper",
+        "the text's reading",
+        "paper",
+        "variant: caption read literally",
+    ]
+    # nested strips at the far edge, B/3 > B/10 > B/30: less stiffness lost, smaller
+    # noise-free BDPD
+    peaks = ds.true_peak.sel(depth=0.5).values[1:]
+    assert peaks[0] > peaks[1] > peaks[2] > 0, peaks
     assert int(ds["count"].sel(depth=0.5).min()) == 3  # replicates per curve
     q = ds.bdpd_quantile.sel(depth=0.5)
     assert np.all(q.sel(quantile=0.05) <= q.sel(quantile=0.95) + 1e-15)

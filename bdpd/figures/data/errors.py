@@ -25,44 +25,78 @@ from bdpd.figures.data.common import (
 from bdpd.figures.registry import FIGURES
 from bdpd.study import factor_names
 
+FIG12_READINGS = {
+    "third-3": "the text's reading",
+    "tenth-10": "paper",
+    "thirtieth-30": "variant: caption read literally",
+}
+"""How each plate band of Fig. 12 reads the paper. The caption of panel (b) says
+"damage width equal to '1/30B' at first one-third"; the text (§6) studies only B, B/3
+and B/10 damage, and panel (c) ("'1/10B' at first one tenth") repeats Fig. 11a, so
+panel (b) is read as Fig. 10a's B/3 crack over the first third (``third-3``, a
+"1/3B" misprinted "1/30B"); the literal caption, a B/30 strip at the start of the
+first third (``thirtieth-30``, at the far edge y = B), is kept as a labelled variant."""
+FIG12_PAPER_PANELS = ("third-3", "tenth-10")
+"""The bands of the paper's panels (b) and (c) under the text's reading."""
+
+
+def fig12_widths(widths) -> list[str]:
+    """The plate bands of Fig. 12 in panel order: the paper's panels (b) ``third-3``
+    and (c) ``tenth-10`` first, then any other band of the study (the variants)."""
+    widths = [str(w) for w in widths]
+    first = [w for w in FIG12_PAPER_PANELS if w in widths]
+    return first + [w for w in widths if w not in first]
+
 
 def fig12_data(src: FigureSources) -> xr.Dataset:
-    """Fig. 12 a-c: noisy signals; (a) the beam study, (b, c) the plate study's bands.
+    """Fig. 12 a-d: noisy signals; (a) the beam study, (b)-(d) the plate bands of
+    ``paper_noise_third`` (B/3, the text's reading of panel b) and
+    ``paper_noise_plate`` (B/10 of panel c, and the B/30 variant), see
+    :data:`FIG12_READINGS`.
 
     Per depth: the first replicate (the realisation shown, as in the paper) and the
     5-95 % band over all replicates, with the noise-free truth.
     """
-    beam_study, plate_study = (
-        src.studies["paper_noise_beam"],
-        src.studies["paper_noise_plate"],
-    )
+    beam_study = src.studies["paper_noise_beam"]
     beam = curves(src.inputs["beam"], beam_study, src.defaults, [{}], ["10 m beam"])
-    widths = levels(plate_study, "damage.width") or [
-        base_scenario(plate_study, src.defaults)["damage"]["width"]
-    ]
-    plate = curves(
-        src.inputs["plate"],
-        plate_study,
-        src.defaults,
-        [{"damage.width": w} for w in widths],
-        [f"plate, {w}" for w in widths],
-    )
+    plates = {}  # band -> its curves, from either plate study
+    for key, role in (("plate", "paper_noise_plate"), ("third", "paper_noise_third")):
+        study = src.studies[role]
+        bands = levels(study, "damage.width") or [
+            base_scenario(study, src.defaults)["damage"]["width"]
+        ]
+        for w in map(str, bands):
+            plates[w] = curves(
+                src.inputs[key],
+                study,
+                src.defaults,
+                [{"damage.width": w}],
+                [f"plate, {w}"],
+            )
+    widths = fig12_widths(plates)
+    plate = xr.concat([plates[w] for w in widths], dim="panel", join="outer")
     ds = xr.concat([beam, plate], dim="panel", join="outer")
     ds["count"] = ds["count"].fillna(0).astype(int)
     ds.attrs = {}
     ds.attrs.update(figure_attrs(FIGURES["fig12"], src))
     snr = {
         n: base_scenario(src.studies[n], src.defaults)["measurement"]["snr_db"]
-        for n in ("paper_noise_beam", "paper_noise_plate")
+        for n in ("paper_noise_beam", "paper_noise_plate", "paper_noise_third")
     }
     ds.attrs["snr_db"] = json.dumps(snr)
     ds.attrs["damage_at"] = float(
         base_scenario(beam_study, src.defaults)["damage"]["at"]
     )
+    ds.attrs["readings"] = (
+        "panel b: B/3 over the first third (third-3), the text's reading of the "
+        "caption's '1/30B at first one-third'; the last panel, thirtieth-30, reads the "
+        "caption literally (a variant)"
+    )
     ds["paper_name"] = (
         "panel",
         ["1-D beam"] + [paper_band_name(w) for w in widths],
     )
+    ds["reading"] = ("panel", ["paper"] + [FIG12_READINGS.get(w, "") for w in widths])
     # noise-induced spread relative to the signal, per panel and depth
     spread = (
         ds.bdpd_quantile.sel(quantile=0.95) - ds.bdpd_quantile.sel(quantile=0.05)

@@ -7,6 +7,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from bdpd.figures.draw.style import (
+    BDPD_LABEL,
     MM,
     along_bridge,
     band_panel,
@@ -30,10 +31,13 @@ SYMBOLS = {
 def fig12_draw(ds: xr.Dataset) -> Figure:
     """Fig. 12 a-c: one noisy realisation per depth, the 5-95 % band of the
     replicates and the noise-free BDPD (dashed)."""
-    titles = [
-        str(p) if i == 0 else f"{p} ({ds.paper_name.values[i]})"
-        for i, p in enumerate(ds.panel.values)
-    ]
+    titles = []
+    for i, p in enumerate(ds.panel.values):
+        reading = str(ds.reading.values[i]) if "reading" in ds else "paper"
+        t = str(p) if i == 0 else f"{p} ({ds.paper_name.values[i]})"
+        if reading not in ("paper", ""):
+            t += f"\n{reading}"
+        titles.append(t)
     fig, _, depths, colours = curve_panels(ds, titles=titles, with_band=True)
     return finish(
         fig,
@@ -61,7 +65,7 @@ def fig14_draw(ds: xr.Dataset) -> Figure:
     )
     span = float(ds.attrs["span"])
     for a in (ax, bx):
-        along_bridge(a, ds, span, ylabel="BDPD [mm]")
+        along_bridge(a, ds, span, ylabel=BDPD_LABEL)
     mult = ", ".join(
         f"{SYMBOLS.get(str(p), p)} ×{m:.2f}"
         for p, m in zip(ds.property.values, ds.multiplier.values, strict=True)

@@ -30,6 +30,10 @@ PANEL_LETTERS = "abcdefghij"
 MM = 1e3
 """Metres to millimetres: every length on a figure's y axis is drawn in mm."""
 
+BDPD_LABEL = "BDPD, positive up\n(softer bridge: < 0) [mm]"
+"""y label of every BDPD axis: the sign convention (vertical positive up, so the
+quasi-static part of a softer bridge's BDPD = AP(damaged) - AP(healthy) is negative)."""
+
 RC_PARAMS = {
     "font.size": 9,
     "axes.titlesize": 9,
@@ -177,13 +181,20 @@ def band_panel(ax: Axes, ds: xr.Dataset, *, count: int, what: str) -> None:
     )
 
 
-def curve_panels(ds: xr.Dataset, *, titles: Sequence[str], with_band: bool = False):
+def curve_panels(
+    ds: xr.Dataset,
+    *,
+    titles: Sequence[str],
+    with_band: bool = False,
+    sharey: bool = False,
+):
     """One panel of BDPD curves per ``panel`` of ``ds`` (Figs. 7, 9-12), a line per
     crack depth > 0; with ``with_band``, also each depth's Monte Carlo band and its
-    noise-free truth (dashed). Returns (figure, axes, depths, colours)."""
+    noise-free truth (dashed); with ``sharey``, one y scale for all panels. Returns
+    (figure, axes, depths, colours)."""
     depths = [d for d in ds.depth.values if d > 0]
     colours = depth_colours(depths)
-    fig, axes = panels(ds.sizes["panel"])
+    fig, axes = panels(ds.sizes["panel"], sharey=sharey)
     for i, ax in enumerate(axes):
         x = ds.position.isel(panel=i).values
         for d, c in zip(depths, colours, strict=True):
@@ -194,7 +205,7 @@ def curve_panels(ds: xr.Dataset, *, titles: Sequence[str], with_band: bool = Fal
                 band(ax, x, sel.bdpd_quantile, color=c, alpha=0.15)
                 ax.plot(x, sel.bdpd_true.values * MM, color=c, lw=0.7, ls="--")
             ax.plot(x, sel.bdpd.values * MM, color=c, lw=1.2)
-        along_bridge(ax, ds, float(ds.span.values[i]), ylabel="BDPD [mm]")
+        along_bridge(ax, ds, float(ds.span.values[i]), ylabel=BDPD_LABEL)
         ax.set_title(f"({PANEL_LETTERS[i]}) {titles[i]}", loc="left")
     return fig, axes, depths, colours
 
