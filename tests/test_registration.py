@@ -1,0 +1,206 @@
+"""Registration of passes along the road (issue 18): bdpd.registration.
+
+Simulated passes (bdpd.scenario.scenario_pass, the studies' own pass path) over a
+class A road with a 60 m approach, 60 dB noise; the pass to register is given
+declared positions ``e + k * x_true`` (a bridge start declared ``e`` metres off, an
+odometer reading ``k`` times the distance), the reference pass its true positions, so
+the truth of the registration is ``shift = e``, ``scale = k``.
+"""
+
+import numpy as np
+import pytest
+
+from bdpd import scenario as sc
+from bdpd.difference import bdpd
+from bdpd.registration import Registration, register, road_mask
+
+SPAN = 10.0
+GRID = np.linspace(0.0, SPAN, 401)
+
+
+def _passes(road_class: str = "A", *, exit: float = 0.0, seed: int = 1, **over):
+    s = sc.resolve(
+        {
+            "road": {"class": road_class, "approach": 60.0, "exit": exit},
+            "measurement": {"snr_db": 60.0},
+            "damage": {"depth": 0.2},
+            **over,
+        }
+    )
+    cache = sc.ModelCache()
+    road, nb, nm = sc._pair_seed(seed).spawn(3)
+    carpet = sc.scenario_carpet(s, seed=road)
+
+    def one(which, damaged, noise):
+        return sc.scenario_pass(
+            s,
+            which=which,
+            damaged=damaged,
+            carpet=carpet,
+            cache=cache,
+            noise_seed=noise,
+        )
+
+    return (
+        one("baseline", False, nb),
+        one("monitoring", True, nm),
+        one("monitoring", False, nm),
+    )
+
+
+@pytest.fixture(scope="module")
+def class_a():
+    """(baseline, damaged monitoring, healthy monitoring) on class A, approach only."""
+    return _passes()
+
+
+@pytest.fixture(scope="module")
+def class_a_exit():
+    """The same with 20 m of road recorded after the bridge."""
+    return _passes(exit=20.0)
+
+
+@pytest.mark.parametrize("offset", [-5.0, 3.3, 5.0])
+def test_declared_offsets_are_registered_to_a_tenth_of_a_millimetre(class_a, offset):
+    ref, mon, _ = class_a
+    reg = register(ref.forward.x, ref.ap, offset + mon.forward.x, mon.ap, span=SPAN)
+    assert not reg.flagged, reg.reason
+    assert reg.scale == 1.0
+    # the issue asks for about 1 mm (a residual delta leaves ~delta x slope in the
+    # BDPD); the estimate is within 0.1 mm
+    assert abs(reg.shift - offset) < 1e-4
+    assert reg.correlation > 0.99
+    assert reg.sharpness > 0.5
+
+
+def test_bdpd_after_registration_matches_the_correctly_positioned_one(class_a):
+    ref, mon, _ = class_a
+    truth = bdpd(ref.forward.x, ref.ap, mon.forward.x, mon.ap, grid=GRID)
+    peak = np.max(np.abs(truth))
+    assert peak > 2e-4  # the 20 % crack's BDPD (~0.3 mm) is there
+    for offset in (-5.0, 5.0):
+        declared = offset + mon.forward.x
+        reg = register(ref.forward.x, ref.ap, declared, mon.ap, span=SPAN)
+        registered = bdpd(
+            ref.forward.x, ref.ap, reg.to_reference(declared), mon.ap, grid=GRID
+        )
+        assert np.max(np.abs(registered - truth)) < 0.05 * peak
+        if declared[-1] >= SPAN:  # unregistered, the road's profile swamps the crack
+            raw = bdpd(ref.forward.x, ref.ap, declared, mon.ap, grid=GRID)
+            assert np.max(np.abs(raw - truth)) > 5 * peak
+
+
+@pytest.mark.parametrize("fixture", ["class_a", "class_a_exit"])
+def test_odometer_two_percent_long_with_scale(request, fixture):
+    ref, mon, _ = request.getfixturevalue(fixture)
+    truth = bdpd(ref.forward.x, ref.ap, mon.forward.x, mon.ap, grid=GRID)
+    declared = -4.0 + 1.02 * mon.forward.x
+    reg = register(ref.forward.x, ref.ap, declared, mon.ap, span=SPAN, scale=True)
+    assert not reg.flagged, reg.reason
+    assert abs(reg.shift + 4.0) < 2.5e-4
+    assert abs(reg.scale - 1.02) < 1e-5
+    registered = bdpd(
+        ref.forward.x, ref.ap, reg.to_reference(declared), mon.ap, grid=GRID
+    )
+    assert np.max(np.abs(registered - truth)) < 0.05 * np.max(np.abs(truth))
+    # without scale the same pass cannot be matched to a millimetre
+    fixed = register(ref.forward.x, ref.ap, declared, mon.ap, span=SPAN)
+    assert fixed.flagged or abs(fixed.shift + 4.0) > 1e-3
+
+
+def test_registration_is_relative_to_the_reference_pass(class_a):
+    ref, mon, _ = class_a
+    reg = register(2.0 + ref.forward.x, ref.ap, -3.0 + mon.forward.x, mon.ap, span=SPAN)
+    assert abs(reg.shift - (-3.0 - 2.0)) < 1e-4
+
+
+def test_the_span_is_never_looked_at(class_a):
+    ref, damaged, healthy = class_a
+    declared = 4.0 + damaged.forward.x
+    opts = {"span": SPAN, "max_shift": 8.0}
+    reg = register(ref.forward.x, ref.ap, declared, damaged.ap, **opts)
+    road_p = road_mask(declared, span=SPAN, guard=8.0)
+    road_r = road_mask(ref.forward.x, span=SPAN, guard=8.0)
+    # the same pass with another span AP: the healthy bridge's (the damage removed;
+    # the noise's sigma follows each pass's rms, so the road part is kept as it is),
+    # and a 5 mm bump on the declared span of both passes, widened by the guard
+    for ap_ref, ap in (
+        (ref.ap, np.where(road_p, damaged.ap, healthy.ap)),
+        (ref.ap + np.where(road_r, 0.0, 5e-3), damaged.ap + np.where(road_p, 0, 5e-3)),
+    ):
+        assert np.any(np.abs(ap - damaged.ap) > 1e-4)
+        other = register(ref.forward.x, ap_ref, declared, ap, **opts)
+        assert other == reg  # bit for bit: shift, scale and quality
+    # ... while changing the road does move it
+    moved = damaged.ap + np.where(declared < -20.0, 1e-3 * np.sin(declared), 0.0)
+    assert register(ref.forward.x, ref.ap, declared, moved, **opts) != reg
+
+
+def test_a_smooth_road_is_flagged_and_refused():
+    ref, mon, _ = _passes("smooth")
+    reg = register(ref.forward.x, ref.ap, 2.0 + mon.forward.x, mon.ap, span=SPAN)
+    assert reg.flagged
+    assert "too smooth" in reg.reason
+    assert np.isnan(reg.shift)
+    with pytest.raises(ValueError, match="registration of pass 2 is ambiguous"):
+        reg.to_reference(mon.forward.x, name="pass 2")
+
+
+def test_an_unrelated_road_is_flagged(class_a):
+    ref, _, _ = class_a
+    _, other, _ = _passes(seed=7)  # another carpet: nothing in common
+    reg = register(ref.forward.x, ref.ap, other.forward.x, other.ap, span=SPAN)
+    assert reg.flagged
+    assert "correlate weakly" in reg.reason or "not unique" in reg.reason
+
+
+def test_a_shift_at_or_beyond_max_shift_is_flagged(class_a):
+    ref, mon, _ = class_a
+    at = register(
+        ref.forward.x, ref.ap, 5.0 + mon.forward.x, mon.ap, span=SPAN, max_shift=5.0
+    )
+    assert at.flagged
+    assert "at the bound max_shift = 5 m" in at.reason
+    beyond = register(
+        ref.forward.x, ref.ap, 7.0 + mon.forward.x, mon.ap, span=SPAN, max_shift=5.0
+    )
+    assert beyond.flagged  # the true position is not searched: no match at all
+
+
+def test_the_reference_itself_is_the_identity(class_a):
+    ref, _, _ = class_a
+    reg = register(ref.forward.x, ref.ap, ref.forward.x, ref.ap, span=SPAN)
+    assert abs(reg.shift) < 1e-9 and reg.correlation > 1 - 1e-9
+    ident = Registration.identity()
+    assert np.array_equal(ident.to_reference(ref.forward.x), ref.forward.x)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"max_shift": 0.0}, "max_shift must be > 0"),
+        ({"max_shift": -1.0}, "max_shift must be > 0"),
+        ({"max_shift": float("nan")}, "max_shift must be finite"),
+        ({"max_scale": 1.5}, "max_scale must be in"),
+        ({"span": 0.0}, "span must be > 0"),
+        ({"degree": 1.5}, "degree must be an integer"),
+        ({"guard": -1.0}, "guard must be >= 0"),
+    ],
+)
+def test_bad_arguments_are_refused_naming_them(class_a, kwargs, message):
+    ref, mon, _ = class_a
+    args = {"span": SPAN, **kwargs}
+    with pytest.raises(ValueError, match=message):
+        register(ref.forward.x, ref.ap, mon.forward.x, mon.ap, **args)
+
+
+def test_bad_arrays_are_refused(class_a):
+    ref, mon, _ = class_a
+    ap = mon.ap.copy()
+    ap[10] = np.nan
+    with pytest.raises(ValueError, match="pass AP contains NaN"):
+        register(ref.forward.x, ref.ap, mon.forward.x, ap, span=SPAN)
+    with pytest.raises(ValueError, match="same length"):
+        register(ref.forward.x, ref.ap, mon.forward.x, mon.ap[:-1], span=SPAN)
+    with pytest.raises(ValueError, match="reference positions"):
+        register(ref.forward.x[::-1], ref.ap, mon.forward.x, mon.ap, span=SPAN)
