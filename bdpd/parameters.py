@@ -41,6 +41,7 @@ from bdpd.beam import DEFAULT_SPAN, DENSITY, ELEMENTS, YOUNGS_MODULUS
 from bdpd.damage import CRACK_AT
 from bdpd.modal import DAMPING_RATIO, STUDY_MODES
 from bdpd.plate import ELEMENTS_Y, POISSON, TRACK_FRACTION
+from bdpd.registration import MAX_SHIFT
 from bdpd.road import COHERENCE_MODELS, ISO_CLASSES, LANE_WIDTH, ROAD_CLASS, SPACING
 from bdpd.spec import Param, check, jsonable, schema_of
 from bdpd.vbi import APPROACH, DT, SOLVERS, SPEED, TOLERANCE
@@ -402,6 +403,45 @@ SCENARIO: tuple[Param, ...] = (
         low=0.0,
         low_open=True,
     ),
+    Param(
+        "measurement.chainage_error_sd",
+        0.0,
+        "Standard deviation of each pass's error in its declared position along the "
+        "road (odometer, GNSS: a bridge start declared metres off), drawn per pass.",
+        "m",
+        noun="a standard deviation",
+        low=0.0,
+    ),
+    Param(
+        "measurement.chainage_scale_sd",
+        0.0,
+        "Standard deviation of each pass's scale error of its declared positions "
+        "(speed or odometer scale: declared = error + (1 + scale error) x), drawn per "
+        "pass.",
+        "1",
+        noun="a standard deviation",
+        low=0.0,
+        high=0.1,
+    ),
+    Param(
+        "measurement.registration",
+        "none",
+        "Registration of the monitoring pass onto the baseline pass (the reference) "
+        "by their APs off the span (bdpd.registration): none, approach (shift), "
+        "approach_scale (shift and scale).",
+        kind="choice",
+        choices=("none", "approach", "approach_scale"),
+    ),
+    Param(
+        "measurement.registration_max_shift",
+        MAX_SHIFT,
+        "Largest shift the registration searches; the declared span widened by it on "
+        "both sides is never used (a registration at the bound fails the pair).",
+        "m",
+        noun="a length",
+        low=0.0,
+        low_open=True,
+    ),
     *_INVERSION_VEHICLE,
     Param(
         "inversion.initial_conditions",
@@ -470,7 +510,8 @@ SECTIONS: dict[str, str] = {
     "missing) and its speed.",
     "road": "Road carpet (ISO 8608) over approach and bridge; one realisation per study.",
     "damage": "Damage of the monitoring pass's bridge (the baseline bridge is healthy): a Sinha crack and/or a damaged bearing.",
-    "measurement": "Sampling and sensor noise.",
+    "measurement": "Sampling, sensor noise, and positioning along the road (chainage "
+    "errors and their registration).",
     "inversion": "The vehicle model of the inversion as multipliers of the true "
     "properties (paper §7.3), and its initial conditions.",
     "wander": "Transverse offsets of each pass from the nominal track (vary them with "

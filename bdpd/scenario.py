@@ -13,8 +13,20 @@ bridge displacement. Same scenario and seed → the same result, bit for bit.
 
 Seeds: the pair's seed (int or SeedSequence) is split with ``SeedSequence.spawn``
 into independent streams for the road carpet, the baseline noise and the monitoring
-noise, in that order. A study that wants common random numbers (one road for every
-sample) passes its own ``carpet``.
+noise, in that order, and -- only when ``measurement.chainage_error_sd`` or
+``measurement.chainage_scale_sd`` is not 0 -- a fourth, spawned after them (so the
+first three keep their values), for the passes' positioning errors. A study that
+wants common random numbers (one road for every sample) passes its own ``carpet``.
+
+Positioning along the road (issue 18): each pass's declared positions are
+``e + (1 + k) x`` of its true positions ``x``, with ``e ~ N(0,
+chainage_error_sd)`` and ``k ~ N(0, chainage_scale_sd)`` per pass. The BDPD is taken
+at the declared positions, or with ``measurement.registration`` after registering the
+monitoring pass onto the baseline pass (:mod:`bdpd.registration`): the baseline pass
+of the pair is the reference, as the first pass of the reference state is in a
+campaign (a separate noise-free, correctly placed reference would be an oracle), so
+its own error ``e`` stays in the BDPD -- the whole curve moves by it along the span,
+which ``bdpd_error`` (against the truth at the true positions) counts.
 """
 
 import copy
@@ -29,6 +41,7 @@ from bdpd.beam import table2_section
 from bdpd.difference import INDICATORS, bdpd, indicators
 from bdpd.measurement import MeasuredPass, measure_pass
 from bdpd.modal import modal_bridge
+from bdpd.registration import Registration, register
 from bdpd.road import Carpet, SmoothProfile, iso8608_carpet
 from bdpd.simulation import beam_damage
 from bdpd.vbi import Crossing, crossing, simulate_pass
@@ -79,6 +92,7 @@ def _validate(s: dict) -> None:
         s[p.section][p.key] = parameters.check(p, s[p.section][p.key])
     _validate_supports(s)
     _validate_motion(s)
+    _validate_registration(s)
     width = deck_width(s)
     for which in ("baseline", "monitoring"):
         y = wheel_position(s, which)
@@ -150,6 +164,29 @@ def _validate_supports(s: dict) -> None:
         raise ValueError(
             "damage.bearing_stiffness and damage.bearing_rotational_stiffness need "
             "damage.bearing (which support)"
+        )
+
+
+def _validate_registration(s: dict) -> None:
+    """Registration needs a rough road and enough of it off the span."""
+    from bdpd.registration import MIN_OVERLAP
+
+    m, r = s["measurement"], s["road"]
+    if m["registration"] == "none":
+        return
+    if r["class"] == "smooth":
+        raise ValueError(
+            f"measurement.registration = {m['registration']} needs a rough road "
+            "(road.class smooth: nothing to register on)"
+        )
+    guard = m["registration_max_shift"]
+    road = max(r["approach"] - guard, 0.0) + max(r["exit"] - guard, 0.0)
+    if road - guard < MIN_OVERLAP:
+        raise ValueError(
+            f"measurement.registration needs at least {MIN_OVERLAP:g} m of road in "
+            "common off the span widened by measurement.registration_max_shift "
+            f"({guard:g} m) on both sides: lengthen road.approach "
+            f"(= {r['approach']:g} m) or road.exit, or lower the max shift"
         )
 
 
@@ -449,6 +486,12 @@ class PairResult:
         Transverse wheel positions (baseline, monitoring) [m].
     contact_lost : bool
         Whether either pass lost tyre contact.
+    chainage : tuple or None
+        Drawn positioning errors ((e_baseline, e_monitoring) [m], (k_baseline,
+        k_monitoring) [-]) of the passes (truth; None without chainage errors).
+    registration : Registration or None
+        The monitoring pass's registration onto the baseline pass (None without
+        ``measurement.registration``).
     """
 
     x: np.ndarray
@@ -457,6 +500,8 @@ class PairResult:
     outputs: dict
     positions: tuple[float, float]
     contact_lost: bool
+    chainage: tuple | None = None
+    registration: Registration | None = None
 
 
 def _pair_seed(seed) -> np.random.SeedSequence:
@@ -550,7 +595,9 @@ def run_pair(
     """
     s = scenario if resolved else resolve(scenario)
     cache = ModelCache() if cache is None else cache
-    road_seed, noise_b, noise_m = _pair_seed(seed).spawn(3)
+    pair_seed = _pair_seed(seed)
+    road_seed, noise_b, noise_m = pair_seed.spawn(3)
+    chainage = chainage_errors(s, seed=pair_seed)  # a 4th child, only if drawn
     if carpet is None:
         carpet = scenario_carpet(s, seed=road_seed)
     vehicle, model = vehicles(s)
@@ -576,7 +623,25 @@ def run_pair(
         truths.append((res.x, res.bridge_displacement))
         positions.append(wheel_position(s, which))
         lost = lost or bool(res.contact_lost.any())
-    diff = bdpd(*aps[0], *aps[1], grid=grid)
+    reg = None
+    if chainage is not None:
+        aps = [
+            (e + (1.0 + k) * x, ap)
+            for (x, ap), e, k in zip(aps, *chainage, strict=True)
+        ]
+    if s["measurement"]["registration"] != "none":
+        reg = register_monitoring(s, aps[0], aps[1])
+        aps[1] = (reg.to_reference(aps[1][0]), aps[1][1])
+    try:
+        diff = bdpd(*aps[0], *aps[1], grid=grid)
+    except ValueError as err:
+        if chainage is None:
+            raise
+        raise ValueError(
+            f"{err} after the positioning errors (e = {chainage[0][0]:.3g}, "
+            f"{chainage[0][1]:.3g} m of measurement.chainage_error_sd): lengthen "
+            "road.approach or road.exit"
+        ) from None
     true = bdpd(*truths[0], *truths[1], grid=grid)
     out = indicators(grid, diff, damage_at=damage_position(s))
     out["bdpd_error"] = float(np.max(np.abs(diff - true)))
@@ -587,7 +652,48 @@ def run_pair(
         outputs=out,
         positions=(positions[0], positions[1]),
         contact_lost=lost,
+        chainage=chainage,
+        registration=reg,
     )
+
+
+def chainage_errors(s: Mapping, *, seed: np.random.SeedSequence) -> tuple | None:
+    """Positioning errors of the pair's passes, or None when none are drawn.
+
+    ``((e_baseline, e_monitoring), (k_baseline, k_monitoring))``: offsets [m] ~
+    N(0, ``measurement.chainage_error_sd``) and scale errors [-] ~ N(0,
+    ``measurement.chainage_scale_sd``); declared position = e + (1 + k) x. Drawn from
+    the next child of the pair's ``seed`` (spawned after the road and noise streams,
+    which therefore keep their values), offsets and scales from its two children.
+    """
+    m = s["measurement"]
+    sd_e, sd_k = m["chainage_error_sd"], m["chainage_scale_sd"]
+    if sd_e == 0 and sd_k == 0:
+        return None
+    offsets, scales = seed.spawn(1)[0].spawn(2)
+    e = np.random.default_rng(offsets).normal(0.0, 1.0, 2) * sd_e
+    k = np.random.default_rng(scales).normal(0.0, 1.0, 2) * sd_k
+    return (float(e[0]), float(e[1])), (float(k[0]), float(k[1]))
+
+
+def register_monitoring(s: Mapping, baseline, monitoring) -> Registration:
+    """Registration of the monitoring pass ``(x, ap)`` onto the baseline pass, both at
+    their declared positions, by ``measurement.registration`` (``approach``: shift,
+    ``approach_scale``: shift and scale); an ambiguous one fails the pair."""
+    m = s["measurement"]
+    reg = register(
+        *baseline,
+        *monitoring,
+        span=bridge_length(s),
+        max_shift=m["registration_max_shift"],
+        scale=m["registration"] == "approach_scale",
+    )
+    if reg.flagged:
+        raise ValueError(
+            f"measurement.registration = {m['registration']}: the monitoring pass's "
+            f"registration is ambiguous: {reg.reason}"
+        )
+    return reg
 
 
 __all__ = [
@@ -595,6 +701,8 @@ __all__ = [
     "OUTPUTS",
     "ModelCache",
     "PairResult",
+    "chainage_errors",
+    "register_monitoring",
     "resolve",
     "run_pair",
     "scenario_pass",

@@ -204,3 +204,96 @@ def test_bad_arrays_are_refused(class_a):
         register(ref.forward.x, ref.ap, mon.forward.x, mon.ap[:-1], span=SPAN)
     with pytest.raises(ValueError, match="reference positions"):
         register(ref.forward.x[::-1], ref.ap, mon.forward.x, mon.ap, span=SPAN)
+
+
+# ------------------------------------------------- the simulation studies' pass path
+
+PAIR = {
+    "road": {"class": "A", "approach": 60.0, "exit": 15.0},
+    "measurement": {"snr_db": 60.0},
+    "damage": {"depth": 0.2},
+}
+
+
+def _pair(seed=3, **measurement):
+    s = {**PAIR, "measurement": {**PAIR["measurement"], **measurement}}
+    return sc.run_pair(s, seed=seed)
+
+
+def test_default_keys_draw_nothing_and_register_nothing():
+    s = sc.resolve(PAIR)
+    assert s["measurement"]["chainage_error_sd"] == 0.0
+    assert s["measurement"]["registration"] == "none"
+    assert sc.chainage_errors(s, seed=np.random.SeedSequence(3)) is None
+    res = _pair()
+    assert res.chainage is None and res.registration is None
+    same = _pair(chainage_error_sd=0.0, chainage_scale_sd=0.0, registration="none")
+    assert np.array_equal(res.bdpd, same.bdpd)
+
+
+def test_chainage_errors_and_their_registration_in_run_pair():
+    clean = _pair()
+    raw = _pair(chainage_error_sd=3.0)
+    reg = _pair(chainage_error_sd=3.0, registration="approach")
+    (e_b, e_m), (k_b, k_m) = raw.chainage
+    assert raw.chainage == reg.chainage and (k_b, k_m) == (0.0, 0.0)
+    assert abs(e_m - e_b) > 1.0  # this seed's passes are metres apart
+    # the road and noise streams are untouched: the truth is the same
+    assert np.array_equal(raw.bdpd_true, clean.bdpd_true)
+    peak = np.max(np.abs(clean.bdpd_true))
+    # unregistered, the road's profile swamps the crack
+    assert raw.outputs["bdpd_error"] > 5 * peak
+    # registered: the relative shift to 0.1 mm, and the BDPD is the clean one moved
+    # by the reference's own error along the span (the truth is 0 off the span)
+    assert abs(reg.registration.shift - (e_m - e_b)) < 1e-4
+    moved = np.interp(reg.x - e_b, reg.x, reg.bdpd_true, left=0.0, right=0.0)
+    clean_error = clean.outputs["bdpd_error"]
+    assert np.max(np.abs(reg.bdpd - moved)) < clean_error + 0.05 * peak
+
+
+def test_scale_errors_need_approach_scale():
+    res = _pair(
+        chainage_error_sd=2.0, chainage_scale_sd=0.01, registration="approach_scale"
+    )
+    (e_b, e_m), (k_b, k_m) = res.chainage
+    assert abs(k_m - k_b) > 1e-3
+    assert abs(res.registration.scale - (1 + k_m) / (1 + k_b)) < 1e-5
+    expected = e_m - e_b * (1 + k_m) / (1 + k_b)
+    assert abs(res.registration.shift - expected) < 2.5e-4
+
+
+@pytest.mark.parametrize(
+    ("over", "message"),
+    [
+        ({"registration": "gnss"}, "measurement.registration"),
+        ({"registration_max_shift": 0.0}, "measurement.registration_max_shift"),
+        ({"registration_max_shift": -2.0}, "measurement.registration_max_shift"),
+        ({"chainage_error_sd": -1.0}, "measurement.chainage_error_sd"),
+        ({"chainage_scale_sd": 0.5}, "measurement.chainage_scale_sd"),
+        (
+            {"registration": "approach", "registration_max_shift": 25.0},
+            "lengthen road.approach",
+        ),
+    ],
+)
+def test_bad_keys_are_refused_naming_them(over, message):
+    s = {**PAIR, "measurement": {**PAIR["measurement"], **over}}
+    with pytest.raises(ValueError, match=message):
+        sc.resolve(s)
+
+
+def test_registration_on_a_smooth_road_is_refused():
+    with pytest.raises(ValueError, match="road.class smooth"):
+        sc.resolve(
+            {"road": {"class": "smooth"}, "measurement": {"registration": "approach"}}
+        )
+
+
+def test_an_ambiguous_registration_fails_the_pair():
+    with pytest.raises(ValueError, match="registration is ambiguous"):
+        _pair(
+            seed=3,
+            chainage_error_sd=40.0,
+            registration="approach",
+            registration_max_shift=2.0,
+        )

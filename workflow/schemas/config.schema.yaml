@@ -339,7 +339,8 @@ properties:
         type: object
         additionalProperties: false
         default: {}
-        description: Sampling and sensor noise.
+        description: Sampling, sensor noise, and positioning along the road (chainage errors
+          and their registration).
         properties:
           snr_db:
             description: Signal-to-noise ratio of both accelerometers (paper 60) [dB].
@@ -352,6 +353,37 @@ properties:
             type: number
             exclusiveMinimum: 0.0
             default: 0.001
+          chainage_error_sd:
+            description: 'Standard deviation of each pass''s error in its declared position
+              along the road (odometer, GNSS: a bridge start declared metres off), drawn per
+              pass [m].'
+            type: number
+            minimum: 0.0
+            default: 0.0
+          chainage_scale_sd:
+            description: 'Standard deviation of each pass''s scale error of its declared positions
+              (speed or odometer scale: declared = error + (1 + scale error) x), drawn per
+              pass.'
+            type: number
+            minimum: 0.0
+            maximum: 0.1
+            default: 0.0
+          registration:
+            description: 'Registration of the monitoring pass onto the baseline pass (the
+              reference) by their APs off the span (bdpd.registration): none, approach (shift),
+              approach_scale (shift and scale).'
+            enum:
+            - none
+            - approach
+            - approach_scale
+            default: none
+          registration_max_shift:
+            description: Largest shift the registration searches; the declared span widened
+              by it on both sides is never used (a registration at the bound fails the pair)
+              [m].
+            type: number
+            exclusiveMinimum: 0.0
+            default: 10.0
       inversion:
         type: object
         additionalProperties: false
