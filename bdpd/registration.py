@@ -71,13 +71,20 @@ MAX_SCALE = 0.05
 odometer calibration error)."""
 
 MIN_CORRELATION = 0.2
-"""Default least correlation of the slopes at the estimate: below it, flagged. Low on
-purpose: passes 0.3 m apart across the lane see different short wavelengths of an
-isotropic carpet (slopes correlate ~0.3 on class A, yet the peak is unique), while
-two unrelated records (noise, another road) stay below ~0.1."""
+"""Default least peak correlation of the slopes: below it, flagged. Low on purpose
+(wheel paths 0.5 m apart on class A: ~0.3); :data:`MIN_SIGNIFICANCE` is the test
+that separates a match from chance."""
 
 MIN_SHARPNESS = 0.2
-"""Default least sharpness ``1 - second peak / peak`` of the scan: below it, flagged."""
+"""Default least sharpness ``1 - second peak / peak`` of the scan: below it, flagged
+(a periodic road, or two equally good positions)."""
+
+MIN_SIGNIFICANCE = 6.0
+"""Default least significance of the scan's peak (robust z-score against the other
+lags): below it, flagged. Measured on simulated class A passes (60 m approach, 60 dB):
+two unrelated roads reach 1.7-3.7, the same road 13 on the same wheel path, 6.8 with
+0.3 m between the wheel paths, 5.2 with 0.5 m, 2.8 with 0.8 m (the isotropic carpet's
+short wavelengths decorrelate across the lane)."""
 
 MIN_OVERLAP = 20.0
 """Default least length of road [m] on which both passes are compared."""
@@ -87,9 +94,16 @@ MIN_ROUGHNESS = 1e-5
 polynomial: below it the road is too smooth to register on (an ISO 8608 class A road
 gives mm)."""
 
-COARSE_SAMPLES = 8
-"""Slope baseline [samples] of the coarse scale scan (``scale=True``), which is
-then refined at one sample around its best scale."""
+SLOPE_BASELINE = 0.2
+"""Baseline [m] of the slopes the scan correlates (the height difference over it):
+short enough for a peak a few decimetres wide, long enough that passes on wheel
+paths half a metre apart still correlate (the short wavelengths of an isotropic
+carpet decorrelate across the lane first)."""
+
+COARSE_FACTOR = 8
+"""The coarse scale scan (``scale=True``) correlates slopes over this many times
+:data:`SLOPE_BASELINE`, with as many times larger scale steps; the fine scan then
+searches around its best scale."""
 
 EXCLUSION = 0.5
 """Default half-width [m] around the scan's peak outside which the second peak is
@@ -110,11 +124,15 @@ class Registration:
         [-] Stretch of the pass's positions relative to the reference's (1 unless
         estimated): 1.02 for an odometer reading 2 % long.
     correlation : float
-        [-] Correlation of the two APs' slopes over the road used, at the estimate
-        (1: identical up to the nuisance polynomial).
+        [-] Peak of the normalised cross-correlation of the two APs' slopes (over
+        :data:`SLOPE_BASELINE`) on the road used (1: identical up to an offset).
     sharpness : float
         [-] ``1 - second peak / peak`` of the slope cross-correlation scan (0: an
         equally good second position, 1: none).
+    significance : float
+        [-] How far the peak stands out of the scan's correlations at the other
+        lags: ``(peak - median) / sigma``, sigma from their median absolute
+        deviation (two unrelated records: ~2-4.5).
     overlap : float
         [m] Length of road (reference positions) on which the passes were compared.
     residual_rms : float
@@ -129,6 +147,7 @@ class Registration:
     scale: float
     correlation: float
     sharpness: float
+    significance: float
     overlap: float
     residual_rms: float
     flagged: bool = False
@@ -137,7 +156,7 @@ class Registration:
     @classmethod
     def identity(cls) -> Registration:
         """The reference pass's own registration (shift 0, scale 1, perfect quality)."""
-        return cls(0.0, 1.0, 1.0, 1.0, math.inf, 0.0)
+        return cls(0.0, 1.0, 1.0, 1.0, math.inf, math.inf, 0.0)
 
     def to_reference(self, x: np.ndarray, *, name: str = "the pass") -> np.ndarray:
         """Positions ``x`` [m] of the pass mapped onto the reference's positions.
@@ -156,6 +175,7 @@ class Registration:
             "scale": self.scale,
             "correlation": self.correlation,
             "sharpness": self.sharpness,
+            "significance": self.significance,
             "overlap": self.overlap,
             "residual_rms": self.residual_rms,
             "flagged": self.flagged,
@@ -206,6 +226,7 @@ def register(
     degree: int = 2,
     min_correlation: float = MIN_CORRELATION,
     min_sharpness: float = MIN_SHARPNESS,
+    min_significance: float = MIN_SIGNIFICANCE,
     min_overlap: float = MIN_OVERLAP,
     min_roughness: float = MIN_ROUGHNESS,
     exclusion: float = EXCLUSION,
@@ -239,7 +260,7 @@ def register(
     degree : int
         Degree of the nuisance polynomial in ``u`` (offset, drift) fitted with the
         shift; -1 for none.
-    min_correlation, min_sharpness, min_overlap, min_roughness : float
+    min_correlation, min_sharpness, min_significance, min_overlap, min_roughness : float
         Flag below these (see :data:`MIN_CORRELATION` ...).
     exclusion : float
         [m] Half-width around the scan's peak outside which its second peak is taken.
@@ -296,21 +317,28 @@ def register(
         min_count=max(8, int(min_overlap / h)),
         exclusion=exclusion,
     )
+    w = max(1, int(round(SLOPE_BASELINE / h)))
     scales = np.ones(1)
-    if scale:  # coarse to fine: slopes over w samples allow w times larger steps
-        w = COARSE_SAMPLES
+    if scale:  # coarse to fine: slopes over wc samples allow wc / w times larger steps
+        wc = COARSE_FACTOR * w
         coarse = _scan(
-            ux, uy, px, py, scales=_scales(1.0, max_scale, h, u_scale, w=w), w=w, **scan
+            ux,
+            uy,
+            px,
+            py,
+            scales=_scales(1.0, max_scale, h, u_scale, w=wc),
+            w=wc,
+            **scan,
         )
         if coarse is not None:
-            step = 0.5 * w * h / u_scale
-            scales = _scales(coarse[1], step, h, u_scale)
-    coarse = _scan(ux, uy, px, py, scales=scales, **scan)
+            step = 0.5 * wc * h / u_scale
+            scales = _scales(coarse[1], step, h, u_scale, w=w)
+    coarse = _scan(ux, uy, px, py, scales=scales, w=w, **scan)
     if coarse is None:
         return _flagged(
             f"less than min_overlap = {min_overlap:g} m of road overlaps at every shift"
         )
-    shift0, scale0, peak, sharp, at_bound = coarse
+    shift0, scale0, corr, sharp, z, at_bound = coarse
     fit = _refine(ux, uy, px, py, shift0, scale0, fit_scale=scale, degree=degree)
     if fit is None:
         return _flagged(
@@ -319,8 +347,9 @@ def register(
             shift=shift0,
             scale=scale0,
             sharpness=sharp,
+            significance=z,
         )
-    shift, k, corr, overlap, resid = fit
+    shift, k, overlap, resid = fit
     reasons = []
     if at_bound or abs(shift) > max_shift - h:
         reasons.append(
@@ -332,6 +361,11 @@ def register(
         reasons.append(
             f"the slopes correlate weakly ({corr:.3f} < min_correlation = "
             f"{min_correlation:g})"
+        )
+    if not z >= min_significance:
+        reasons.append(
+            f"the correlation peak does not stand out of the scan's spread "
+            f"(significance {z:.2f} < min_significance = {min_significance:g})"
         )
     if not sharp >= min_sharpness:
         reasons.append(
@@ -347,6 +381,7 @@ def register(
         scale=k,
         correlation=corr,
         sharpness=sharp,
+        significance=z,
         overlap=overlap,
         residual_rms=resid,
         flagged=bool(reasons),
@@ -388,6 +423,7 @@ def _flagged(reason: str, **known) -> Registration:
         scale=math.nan,
         correlation=math.nan,
         sharpness=math.nan,
+        significance=math.nan,
         overlap=0.0,
         residual_rms=math.nan,
     )
@@ -465,9 +501,14 @@ def _scan(ux, uy, px, py, *, h, max_shift, scales, min_count, exclusion, w=1):
         return None
     peak, k, i, ncc = best
     width = int(math.ceil(exclusion / h)) + w
-    far = np.abs(np.arange(ncc.size) - i) > width
+    far = (np.abs(np.arange(ncc.size) - i) > width) & np.isfinite(ncc)
     second = float(np.max(ncc[far])) if far.any() else -np.inf
     sharp = 1.0 - max(second, 0.0) / peak if peak > 0 else 0.0
+    z = 0.0
+    if far.sum() > 10:  # the peak against the scan's own spread (robust sigma)
+        mid = float(np.median(ncc[far]))
+        sigma = 1.4826 * float(np.median(np.abs(ncc[far] - mid)))
+        z = (peak - mid) / sigma if sigma > 0 else math.inf
     frac = 0.0
     if 0 < i < ncc.size - 1 and np.all(np.isfinite(ncc[i - 1 : i + 2])):
         a, b, c = ncc[i - 1], ncc[i], ncc[i + 1]
@@ -475,7 +516,7 @@ def _scan(ux, uy, px, py, *, h, max_shift, scales, min_count, exclusion, w=1):
         frac = 0.5 * (a - c) / den if den < 0 else 0.0
     lag = (i - lags + frac) * h
     at_bound = i in (0, ncc.size - 1)
-    return k * lag, float(k), float(peak), float(sharp), at_bound
+    return k * lag, float(k), float(peak), float(sharp), float(z), at_bound
 
 
 def _masked_ncc(p, pm, r, rm):
@@ -507,8 +548,8 @@ def _segments(xs: np.ndarray, gap: float) -> list[slice]:
 
 
 def _refine(ux, uy, px, py, shift0, scale0, *, fit_scale, degree, margin=0.5):
-    """Least squares of the height difference; (shift, scale, correlation of slopes,
-    overlap [m], rms residual [m]) or None without road in common."""
+    """Least squares of the height difference; (shift, scale, overlap [m], rms
+    residual [m]) or None without road in common."""
     hp = float(np.median(np.diff(px)))
     splines = [
         (px[sl][0] + margin, px[sl][-1] - margin, CubicSpline(px[sl], py[sl]))
@@ -555,15 +596,10 @@ def _refine(ux, uy, px, py, shift0, scale0, *, fit_scale, degree, margin=0.5):
     sol = least_squares(residual, theta0, jac=jac, method="lm", xtol=1e-14, ftol=1e-14)
     shift, k, _ = unpack(sol.x)
     res = residual(sol.x)
-    # the correlation of the slopes at the estimate (in reference units)
     order = np.argsort(u)
     du = np.diff(u[order])
-    same = (np.diff(which[order]) == 0) & (du > 0)
-    gr = np.diff(y[order])[same] / du[same]
-    gp = np.diff(pass_at(shift, k)[order])[same] / du[same]
-    corr = float(np.corrcoef(gr, gp)[0, 1]) if gr.size > 2 else math.nan
-    overlap = float(np.sum(du[same]))
-    return float(shift), float(k), corr, overlap, float(np.sqrt(np.mean(res**2)))
+    overlap = float(np.sum(du[np.diff(which[order]) == 0]))
+    return float(shift), float(k), overlap, float(np.sqrt(np.mean(res**2)))
 
 
 __all__ = [

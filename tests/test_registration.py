@@ -71,6 +71,7 @@ def test_declared_offsets_are_registered_to_a_tenth_of_a_millimetre(class_a, off
     assert abs(reg.shift - offset) < 1e-4
     assert reg.correlation > 0.99
     assert reg.sharpness > 0.5
+    assert reg.significance > 10
 
 
 def test_bdpd_after_registration_matches_the_correctly_positioned_one(class_a):
@@ -146,12 +147,20 @@ def test_a_smooth_road_is_flagged_and_refused():
         reg.to_reference(mon.forward.x, name="pass 2")
 
 
-def test_an_unrelated_road_is_flagged(class_a):
+@pytest.mark.parametrize("seed", [7, 9])
+def test_an_unrelated_road_is_flagged(class_a, seed):
     ref, _, _ = class_a
-    _, other, _ = _passes(seed=7)  # another carpet: nothing in common
+    _, other, _ = _passes(seed=seed)  # another carpet: nothing in common
     reg = register(ref.forward.x, ref.ap, other.forward.x, other.ap, span=SPAN)
     assert reg.flagged
-    assert "correlate weakly" in reg.reason or "not unique" in reg.reason
+    assert "does not stand out" in reg.reason  # seed 9 by chance correlates 0.29
+    assert reg.significance < 4.0
+
+
+def test_wheel_paths_far_apart_are_flagged():
+    ref, mon, _ = _passes(wander={"monitoring": 0.8})
+    reg = register(ref.forward.x, ref.ap, 2.0 + mon.forward.x, mon.ap, span=SPAN)
+    assert reg.flagged
 
 
 def test_a_shift_at_or_beyond_max_shift_is_flagged(class_a):
