@@ -8,8 +8,9 @@ then
 1. reads every pass (:func:`bdpd.recording.read_recording`) and inverts it from zero
    initial conditions (Eqs. 8-9; the vehicle's state at the start of a recording is
    unknown);
-2. aligns the passes (``alignment``; today only ``method: none`` -- the hook where a
-   registration step is applied, :func:`align`);
+2. aligns the passes (``alignment``, :func:`align`): ``method: none`` takes the
+   declared positions as they are; ``approach`` registers every pass onto the
+   reference pass by its AP off the span (:mod:`bdpd.registration`, issue 18);
 3. removes each pass's drift against the reference pass on the approach
    (:mod:`bdpd.drift`; ``processing``);
 4. interpolates the APs onto the common road grid ``x_road`` (the recorded approach
@@ -36,7 +37,7 @@ Manifest keys (:data:`KEYS`; paths relative to the manifest)::
                                      # model: a quarter car); default: the paper's car
     signals: {units: g, gravity_included: true, gravity: 9.80665, lowpass_hz: null}
     processing: {drift_removal: approach, degree: 2, skip_s: 1.0}
-    alignment: {method: none}        # registration hook (only none today)
+    alignment: {method: none}        # or {method: approach, max_shift: 10.0, scale: false, skip_s: 0.3}
     reference: baseline              # default: the first pass's state
     damage_at: 7.0                   # suspected damage position [m] (optional)
     calibration: {statistic: bdpd_peak, false_alarm_rate: 0.05, road_class: A,
@@ -65,7 +66,7 @@ import dataclasses
 import math
 import re
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -85,6 +86,7 @@ from bdpd.recording import (
     read_recording,
     sha256,
 )
+from bdpd.registration import MAX_SHIFT, Registration, register
 from bdpd.vehicle import PROPERTY_NAMES, QuarterCar, load_vehicle, vehicle_from_dict
 
 SPACING = 0.025
@@ -93,8 +95,17 @@ SPACING = 0.025
 RUN_OUT = 0.5
 """Road simulated beyond a recorded pass's last position [m] (so that it is reached)."""
 
-ALIGNMENT_METHODS = ("none",)
-"""``alignment.method``: registration of the passes (issue 18 adds methods)."""
+ALIGNMENT_METHODS = ("none", "approach")
+"""``alignment.method``: none (declared positions), or approach: register every pass
+onto the reference pass by its apparent profile off the span (:mod:`bdpd.registration`,
+issue 18)."""
+
+ALIGNMENT_SKIP_S = 0.3
+"""``alignment.skip_s``: seconds at the start of each record the registration does
+not use [s]. Shorter than ``processing.skip_s``: the registration fits an offset and
+a quadratic drift itself, and on the example campaign (60 m approach, zero initial
+conditions, 500 Hz) the shifts of correctly declared passes are within 0.9 mm with
+0.3 s, 0.8 mm with 0.6 s, but up to 7.7 mm with 0."""
 
 STATISTICS = INDICATORS
 """``calibration.statistic``: the indicator the p-value is computed from."""
@@ -111,7 +122,12 @@ _SECTIONS = {
         "degree": (2, "a whole number 0-4"),
         "skip_s": (1.0, "a number >= 0 [s]"),
     },
-    "alignment": {"method": ("none", "none")},
+    "alignment": {
+        "method": ("none", "one of none, approach"),
+        "max_shift": (MAX_SHIFT, "a number > 0 [m]"),
+        "scale": (False, "true or false"),
+        "skip_s": (ALIGNMENT_SKIP_S, "a number >= 0 [s]"),
+    },
     "calibration": {
         "statistic": ("bdpd_peak", "one of " + ", ".join(STATISTICS)),
         "false_alarm_rate": (0.05, "a number in (0, 1)"),
@@ -281,6 +297,12 @@ def manifest_from_dict(d: Mapping, *, base: Path | None = None) -> Manifest:
         raise _bad(
             "alignment.method", ali["method"], "one of " + ", ".join(ALIGNMENT_METHODS)
         )
+    ali["max_shift"] = _number(
+        "alignment.max_shift", ali["max_shift"], low=0.0, low_open=True
+    )
+    if not isinstance(ali["scale"], bool):
+        raise _bad("alignment.scale", ali["scale"], "true or false")
+    ali["skip_s"] = _number("alignment.skip_s", ali["skip_s"], low=0.0)
     cal = _section("calibration", d.get("calibration"), _SECTIONS["calibration"])
     if cal["statistic"] not in STATISTICS:
         raise _bad(
@@ -452,16 +474,58 @@ def _pass(name, state, rec, x, m) -> Pass:
     return Pass(name, state, prof, rec)
 
 
-def align(passes: list[Pass], alignment: Mapping) -> list[Pass]:
-    """Registration hook: passes aligned along the road before drift removal.
+def align(
+    passes: list[Pass],
+    alignment: Mapping,
+    *,
+    ref_index: int,
+    span: float,
+    skip_s: float = 0.0,
+) -> tuple[list[Pass], list[Registration]]:
+    """Passes aligned along the road before drift removal, and their registrations.
 
-    ``method: none`` returns them unchanged. A registration method (issue 18) shifts
-    (or stretches) each pass's positions ``profile.x`` onto the reference pass's,
-    here, before the drift removal and the averaging.
+    ``method: none`` returns them unchanged (every registration the identity).
+    ``method: approach`` registers each pass's first-contact AP onto the reference
+    pass's over the road off the span (:func:`bdpd.registration.register`, with
+    ``max_shift``, ``scale``, the first ``skip_s`` seconds of each record cut) and
+    maps its positions onto the reference's, ``x -> (x - shift) / scale`` (the axle
+    spacing is physical and kept). A flagged (ambiguous) registration is refused
+    naming the pass file.
     """
     if alignment["method"] == "none":
-        return passes
-    raise ValueError(f"alignment.method {alignment['method']!r} is not implemented")
+        return passes, [Registration.identity() for _ in passes]
+    ref = passes[ref_index].profile
+    out, regs = [], []
+    for i, p in enumerate(passes):
+        if i == ref_index:
+            out.append(p)
+            regs.append(Registration.identity())
+            continue
+        prof = p.profile
+        skip = max(_skip_m(ref, skip_s), _skip_m(prof, skip_s))
+        try:
+            reg = register(
+                ref.contact_x[:, 0],
+                ref.ap2d[:, 0],
+                prof.contact_x[:, 0],
+                prof.ap2d[:, 0],
+                span=span,
+                max_shift=alignment["max_shift"],
+                scale=alignment["scale"],
+                skip=skip,
+            )
+            u = reg.to_reference(prof.contact_x[:, 0], name=str(p.recording.path))
+        except ValueError as err:
+            raise ValueError(f"alignment: {err}") from None
+        new = replace(prof, x=u + prof.offsets[0])
+        out.append(replace(p, profile=new))
+        regs.append(reg)
+    return out, regs
+
+
+def _skip_m(prof: RecordedProfile, skip_s: float) -> float:
+    """Metres travelled in the first ``skip_s`` seconds of a record."""
+    return float(np.interp(prof.time[0] + skip_s, prof.time, prof.x) - prof.x[0])
 
 
 def _ref_at(ref: RecordedProfile, c: int, xq: np.ndarray, *, skip_s: float):
@@ -534,13 +598,23 @@ class CampaignResult:
     bdpd_contact: np.ndarray  # (state, contact, x)
     bdpd: np.ndarray  # (state, x), contact-averaged
     indicators: dict  # name -> (state,)
+    registrations: tuple = ()  # Registration of each pass (alignment)
+    declared_profile: np.ndarray | None = None  # (pass, x_road): first contact's
+    # AP at the declared positions, before alignment and drift removal
 
 
 def analyse_passes(passes: list[Pass], m: Manifest) -> CampaignResult:
     """Steps 2-4 of the module docstring for passes already read and inverted."""
-    passes = align(passes, m.alignment)
     states = tuple(dict.fromkeys([m.reference] + [p.state for p in passes]))
     ref_index = next(i for i, p in enumerate(passes) if p.state == m.reference)
+    declared = [p.profile for p in passes]
+    passes, registrations = align(
+        passes,
+        m.alignment,
+        ref_index=ref_index,
+        span=m.span,
+        skip_s=m.alignment["skip_s"],
+    )
     corrected = drift_correct(passes, ref_index, m.processing)
     x = common_grid(m.span, spacing=SPACING)
     h = x[1] - x[0]
@@ -580,7 +654,20 @@ def analyse_passes(passes: list[Pass], m: Manifest) -> CampaignResult:
         bdpd_contact=bc,
         bdpd=b,
         indicators=ind,
+        registrations=tuple(registrations),
+        declared_profile=_road_profiles(declared, x_road),
     )
+
+
+def _road_profiles(profiles: list[RecordedProfile], x_road: np.ndarray) -> np.ndarray:
+    """(pass, x_road) first-contact AP on ``x_road``, NaN where a pass has no sample
+    (linear: for the alignment figure only)."""
+    out = np.full((len(profiles), x_road.size), np.nan)
+    for i, prof in enumerate(profiles):
+        xc, ap = prof.contact_x[:, 0], prof.ap2d[:, 0]
+        inside = (x_road >= xc[0]) & (x_road <= xc[-1])
+        out[i, inside] = np.interp(x_road[inside], xc, ap)
+    return out
 
 
 def analyse(m: Manifest) -> CampaignResult:
@@ -892,6 +979,52 @@ def campaign_dataset(
         ),
         "truth": "none: the analysis sees only the recorded signals and the declared models",
     }
+    if m.alignment["method"] != "none":
+        regs = result.registrations
+        ref = "; NaN: the reference pass"
+        for name, units, text in (
+            ("shift", "m", "registration shift: x_declared = shift + scale * x_ref"),
+            ("scale", "1", "registration scale: x_declared = shift + scale * x_ref"),
+            (
+                "registration_correlation",
+                "1",
+                "peak correlation of the pass's and the reference's AP slopes off "
+                "the span" + ref,
+            ),
+            (
+                "registration_sharpness",
+                "1",
+                "1 - second peak / peak of the registration's cross-correlation" + ref,
+            ),
+            (
+                "registration_significance",
+                "1",
+                "robust z-score of the cross-correlation's peak against its other "
+                "lags" + ref,
+            ),
+            ("registration_overlap", "m", "road compared by the registration" + ref),
+        ):
+            field_ = name.removeprefix("registration_")
+            values = np.array([getattr(r, field_) for r in regs], dtype=float)
+            quality = name.startswith("registration_")
+            if quality:
+                values[result.pass_states.index(m.reference)] = np.nan
+            dv[name] = (
+                ("pass",),
+                values,
+                cf(units, text, **({"allow_missing": 1} if quality else {})),
+            )
+        dv["declared_apparent_profile"] = (
+            ("pass", "x_road"),
+            result.declared_profile,
+            cf(
+                "m",
+                "first contact's apparent profile at the declared positions, before "
+                "alignment and drift removal (NaN: not recorded)",
+                allow_missing=1,
+            ),
+        )
+        attrs["alignment"] = json.dumps(m.alignment, sort_keys=True)
     if calibration is not None:
         c = calibration
         dv["threshold"] = (

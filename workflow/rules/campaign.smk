@@ -32,7 +32,9 @@ rule campaign:
     input:
         lambda wc: f"{campaign_dir()}/campaign.nc",
         lambda wc: expand(
-            "{d}/figures/{fig}.png", d=campaign_dir(), fig=["passes", "means", "bdpd"]
+            "{d}/figures/{fig}.png",
+            d=campaign_dir(),
+            fig=["passes", "means", "bdpd", "alignment"],
         ),
 
 
@@ -77,6 +79,13 @@ rule campaign_draw:
             category="Campaigns",
             subcategory="{name}",
             labels={"campaign": "{name}", "figure": "BDPD"},
+        ),
+        alignment=report(
+            "results/campaigns/{name}/figures/alignment.png",
+            caption="../report/campaign/alignment.rst",
+            category="Campaigns",
+            subcategory="{name}",
+            labels={"campaign": "{name}", "figure": "alignment"},
         ),
     log:
         "logs/campaigns/{name}/draw.log",
