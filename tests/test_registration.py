@@ -306,3 +306,117 @@ def test_an_ambiguous_registration_fails_the_pair():
             registration="approach",
             registration_max_shift=2.0,
         )
+
+
+# ------------------------------------------- campaigns: the manifest's alignment
+
+
+@pytest.fixture(scope="module")
+def example_campaign(tmp_path_factory):
+    """The example campaign (examples/make_example_campaign.py: 500 Hz CSV in g with
+    gravity, biases, own entry states, zero initial conditions) and its manifest."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    import yaml
+
+    out = tmp_path_factory.mktemp("example")
+    script = Path(__file__).parents[1] / "examples" / "make_example_campaign.py"
+    subprocess.run([sys.executable, str(script), str(out)], check=True)
+    return out, yaml.safe_load((out / "manifest.yaml").read_text())
+
+
+OFFSETS = (0.0, 3.0, -2.5, 4.0, -3.5, 2.0, 1.5, -4.5)
+"""Added to each pass's declared bridge_start (the reference pass's kept)."""
+
+
+def _campaign(out, raw, *, offsets=None, **alignment):
+    import copy
+
+    from bdpd import campaign
+
+    d = copy.deepcopy(raw)
+    for p, o in zip(d["passes"], offsets or [0.0] * len(d["passes"]), strict=True):
+        p["bridge_start"] += o
+    d["alignment"] = alignment or {"method": "none"}
+    return campaign.analyse(campaign.manifest_from_dict(d, base=out))
+
+
+def test_campaign_alignment_undoes_declared_offsets(example_campaign):
+    out, raw = example_campaign
+    declared = _campaign(out, raw)  # the example's bridge starts (to 1 mm) as is
+    peak = np.max(np.abs(declared.bdpd[1]))
+    assert peak > 2e-4  # the 20 % crack
+    wrong = _campaign(out, raw, offsets=OFFSETS)
+    assert np.max(np.abs(wrong.bdpd[1] - declared.bdpd[1])) > 5 * peak
+    correct = _campaign(out, raw, method="approach")
+    aligned = _campaign(out, raw, offsets=OFFSETS, method="approach")
+    # an offset o in bridge_start is found as a shift of -o (relative to the
+    # reference; to 0.5 mm: the road compared differs, as the cut is at the declared
+    # positions) ...
+    for r0, r, o in zip(
+        correct.registrations, aligned.registrations, OFFSETS, strict=True
+    ):
+        assert abs(r0.shift) < 1.5e-3  # the example's own rounding and transients
+        assert abs((r.shift - r0.shift) + o) < 5e-4
+    # ... and the BDPD is that of the correctly declared passes
+    assert np.max(np.abs(aligned.bdpd[1] - declared.bdpd[1])) < 0.05 * peak
+
+
+def test_bdpd_campaign_writes_the_registration(example_campaign, tmp_path, capsys):
+    import copy
+
+    import xarray as xr
+    import yaml
+
+    from bdpd.cli import main
+
+    out, raw = example_campaign
+    d = copy.deepcopy(raw)
+    for p, o in zip(d["passes"], OFFSETS, strict=True):
+        p["bridge_start"] += o
+        p["file"] = str(out / p["file"])
+    d["alignment"] = {"method": "approach", "max_shift": 10.0, "scale": False}
+    (tmp_path / "m.yaml").write_text(yaml.safe_dump(d))
+    nc = tmp_path / "campaign.nc"
+    assert main(["campaign", str(tmp_path / "m.yaml"), "-o", str(nc)]) == 0
+    capsys.readouterr()
+    with xr.open_dataset(nc) as ds:
+        assert ds["shift"].dims == ("pass",) and ds["scale"].dims == ("pass",)
+        np.testing.assert_allclose(ds["shift"].values, -np.array(OFFSETS), atol=1.5e-3)
+        np.testing.assert_array_equal(ds["scale"].values, 1.0)
+        assert np.isnan(ds.registration_significance.values[0])  # the reference
+        assert np.all(ds.registration_significance.values[1:] > 6)
+        assert ds.declared_apparent_profile.dims == ("pass", "x_road")
+    # a bad key: exit 2, one line naming it, nothing written
+    d["alignment"]["max_shift"] = 0.0
+    (tmp_path / "m.yaml").write_text(yaml.safe_dump(d))
+    bad = tmp_path / "bad.nc"
+    assert main(["campaign", str(tmp_path / "m.yaml"), "-o", str(bad)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "alignment.max_shift" in err and len(err.splitlines()) == 1
+    assert not bad.exists()
+
+
+@pytest.mark.parametrize(
+    ("alignment", "message"),
+    [
+        ({"method": "gnss"}, "alignment.method must be one of none, approach"),
+        ({"method": "approach", "max_shift": -1.0}, "alignment.max_shift must be > 0"),
+        (
+            {"method": "approach", "scale": "yes"},
+            "alignment.scale must be true or false",
+        ),
+        ({"method": "approach", "skip_s": -0.1}, "alignment.skip_s must be >= 0"),
+        ({"method": "approach", "shift": 2.0}, "unknown key alignment.shift"),
+    ],
+)
+def test_bad_alignment_keys_are_refused_naming_them(
+    example_campaign, alignment, message
+):
+    from bdpd import campaign
+
+    out, raw = example_campaign
+    with pytest.raises(ValueError, match=message):
+        campaign.manifest_from_dict({**raw, "alignment": alignment}, base=out)
