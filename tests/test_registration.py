@@ -229,19 +229,24 @@ def _pair(seed=3, **measurement):
     return sc.run_pair(s, seed=seed)
 
 
-def test_default_keys_draw_nothing_and_register_nothing():
+@pytest.fixture(scope="module")
+def clean_pair():
+    """The pair of PAIR at the default keys (no positioning error)."""
+    return _pair()
+
+
+def test_default_keys_draw_nothing_and_register_nothing(clean_pair):
     s = sc.resolve(PAIR)
     assert s["measurement"]["chainage_error_sd"] == 0.0
     assert s["measurement"]["registration"] == "none"
     assert sc.chainage_errors(s, seed=np.random.SeedSequence(3)) is None
-    res = _pair()
-    assert res.chainage is None and res.registration is None
+    assert clean_pair.chainage is None and clean_pair.registration is None
     same = _pair(chainage_error_sd=0.0, chainage_scale_sd=0.0, registration="none")
-    assert np.array_equal(res.bdpd, same.bdpd)
+    assert np.array_equal(clean_pair.bdpd, same.bdpd)
 
 
-def test_chainage_errors_and_their_registration_in_run_pair():
-    clean = _pair()
+def test_chainage_errors_and_their_registration_in_run_pair(clean_pair):
+    clean = clean_pair
     raw = _pair(chainage_error_sd=3.0)
     reg = _pair(chainage_error_sd=3.0, registration="approach")
     (e_b, e_m), (k_b, k_m) = raw.chainage
