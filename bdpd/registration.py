@@ -1,6 +1,6 @@
 """Registration of passes along the road: positioning errors from the road profile.
 
-The BDPD (paper §5, Eq. 10) differences two apparent profiles (APs, Eq. 9) at the same
+The BDPD (paper §5) differences two apparent profiles (APs, §4 Eqs. 8-9) at the same
 position on the bridge. Each pass's position comes from a declared bridge start (an
 odometer, a phone's GNSS): metres off in the field. A pass shifted by ``d`` differs
 from the reference by ``d`` times the road's slope -- on a class A road about
@@ -20,26 +20,27 @@ bridge, each pass's declared span widened by ``guard`` (default ``max_shift``) o
 both sides being cut out before anything else is computed, so the span's AP (where
 the damage lives) can never move the estimate. Two steps:
 
-1. a coarse scan: the normalised cross-correlation of the two APs' *slopes* (the
-   derivative of an ISO 8608 profile, whose PSD falls as ``n**-2``, is nearly white,
-   so its correlation peak is sharp) over every lag within ``max_shift`` (and, with
-   ``scale=True``, over a grid of scales within ``max_scale``), with masks so that
-   only road samples of both passes enter, and a parabola through the peak for the
-   sub-sample lag;
+1. a coarse scan: the normalised cross-correlation of the two APs' *slopes* over
+   :data:`SLOPE_BASELINE` (the derivative of an ISO 8608 profile, whose PSD falls as
+   ``n**-2``, is nearly white, so its correlation peak is sharp) at every lag within
+   ``max_shift`` (and, with ``scale=True``, over a grid of scales within
+   ``max_scale``), with masks so that only road samples of both passes enter, and a
+   parabola through the peak for the sub-sample lag;
 2. a least-squares refinement of ``shift`` (and ``scale``) and a polynomial in ``u``
    of degree ``degree`` (an offset and the drift of an inversion from unknown initial
-   conditions, see :mod:`bdpd.drift` where it exists) of the height difference
+   conditions, cf. :mod:`bdpd.drift`) of the height difference
    ``AP_pass(shift + scale u) - AP_ref(u)`` (cubic spline of the pass's road samples,
    :func:`scipy.optimize.least_squares` with the analytic Jacobian).
 
-Quality: the correlation of the slopes at the estimate (``correlation``), the
-peak's sharpness (``1 - second peak / peak`` of the scan, the second peak taken
-farther than ``exclusion`` from the first), the overlap of road used and the rms
-residual. A registration is *flagged* (with the reason) when there is nothing to
-register on (a smooth road: the reference's road AP varies by less than
-``min_roughness``), the correlation is weak or flat, the peak is not unique, the
-estimate sits at the ``max_shift``/``max_scale`` bound, or too little road overlaps;
-:meth:`Registration.to_reference` refuses a flagged registration, so a caller can
+Quality: the scan's peak correlation (``correlation``), the peak's sharpness
+(``1 - second peak / peak``, the second peak taken farther than ``exclusion`` from
+the first), its significance (robust z-score against the other lags), the overlap
+of road used and the rms residual. A registration is *flagged* (with the reason)
+when there is nothing to register on (a smooth road: the reference's road AP varies
+by less than ``min_roughness``), the peak does not stand out of the scan's spread
+(:data:`MIN_SIGNIFICANCE`), the correlation is weak or flat, the peak is not
+unique, the estimate sits at the ``max_shift``/``max_scale`` bound, or too little
+road overlaps; :meth:`Registration.to_reference` refuses a flagged registration, so a caller can
 never use its shift silently.
 
 Registration is relative: the reference pass keeps its declared position, and an
@@ -233,7 +234,7 @@ def register(
 ) -> Registration:
     """Shift (and scale) of a pass relative to the reference pass, from the road.
 
-    Matches the apparent profiles (paper Eq. 9) of the two passes over the road off
+    Matches the apparent profiles (paper Eqs. 8-9) of the two passes over the road off
     the span (see the module docstring): a masked cross-correlation scan of their
     slopes, then least squares of their heights.
 
