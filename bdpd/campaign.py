@@ -37,7 +37,7 @@ Manifest keys (:data:`KEYS`; paths relative to the manifest)::
                                      # model: a quarter car); default: the paper's car
     signals: {units: g, gravity_included: true, gravity: 9.80665, lowpass_hz: null}
     processing: {drift_removal: approach, degree: 2, skip_s: 1.0}
-    alignment: {method: none}        # or {method: approach, max_shift: 10.0, scale: false, skip_s: 0.3}
+    alignment: {method: none}        # or {method: approach, max_shift: 10.0, scale: false, skip_s: 0.6}
     reference: baseline              # default: the first pass's state
     damage_at: 7.0                   # suspected damage position [m] (optional)
     calibration: {statistic: bdpd_peak, false_alarm_rate: 0.05, road_class: A,
@@ -100,12 +100,13 @@ ALIGNMENT_METHODS = ("none", "approach")
 onto the reference pass by its apparent profile off the span (:mod:`bdpd.registration`,
 issue 18)."""
 
-ALIGNMENT_SKIP_S = 0.3
+ALIGNMENT_SKIP_S = 0.6
 """``alignment.skip_s``: seconds at the start of each record the registration does
-not use [s]. Shorter than ``processing.skip_s``: the registration fits an offset and
-a quadratic drift itself, and on the example campaign (60 m approach, zero initial
-conditions, 500 Hz) the shifts of correctly declared passes are within 0.9 mm with
-0.3 s, 0.8 mm with 0.6 s, but up to 7.7 mm with 0."""
+not use [s] (the transient of the inversion from zero initial conditions). Shorter
+than ``processing.skip_s``: the registration fits an offset and a quadratic drift
+itself. On the example campaign (60 m approach, 500 Hz; two realisations of it) the
+shifts of correctly declared passes are within 0.8 mm with 0.6 s, 0.7 mm with 1 s,
+1.9 mm with 0.3 s and 7.7 mm with 0."""
 
 STATISTICS = INDICATORS
 """``calibration.statistic``: the indicator the p-value is computed from."""
