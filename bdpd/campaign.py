@@ -1,9 +1,6 @@
-"""A measurement campaign: recorded passes in, apparent profiles, BDPD and p-values out.
+"""A measurement campaign: recorded passes in, apparent profiles and BDPD out.
 
-A campaign is a *manifest* (YAML; :func:`load_manifest`, keys in :data:`KEYS`)
-naming the bridge, the vehicle, the signal conventions, the processing and the pass
-files, each with a ``state`` label (``baseline``, ``2026-06``...). :func:`analyse`
-then
+For a validated manifest (:mod:`bdpd.manifest`), :func:`analyse`
 
 1. reads every pass (:func:`bdpd.recording.read_recording`) and inverts it from zero
    initial conditions (Eqs. 8-9; the vehicle's state at the start of a recording is
@@ -12,72 +9,38 @@ then
    declared positions as they are; ``approach`` registers every pass onto the
    reference pass by its AP off the span (:mod:`bdpd.registration`, issue 18);
 3. removes each pass's drift against the reference pass on the approach
-   (:mod:`bdpd.drift`; ``processing``);
+   (:mod:`bdpd.drift`; ``processing``; :func:`drift_correct`);
 4. interpolates the APs onto the common road grid ``x_road`` (the recorded approach
    and the span; cubic spline, :func:`bdpd.difference.on_grid`), averages them per
    state, and takes the BDPD of each state's mean AP against the reference state's
    on the span grid ``x`` (paper §5), with its indicators.
 
-:func:`calibrate` simulates N healthy-vs-healthy campaigns with the declared bridge
-and vehicle, the same passes (numbers per state, speeds, sampling, recorded
-approach) and the uncertainty of the manifest's ``calibration`` section (random
-ISO 8608 road, transverse wander, sensor noise, vehicle-property errors, each
-pass entering the recorded stretch in its own state), runs them through the same
-analysis, and gives each state a p-value ``(k + 1)/(N + 1)``, k the simulated
-campaigns whose statistic is at least the observed one; the threshold at the
-false-alarm rate alpha is the ``m``-th largest simulated value, ``m = floor(alpha
-(N + 1))``, so that ``p <= alpha`` exactly when the statistic exceeds it.
-
-Manifest keys (:data:`KEYS`; paths relative to the manifest)::
-
-    name: example                    # required; [A-Za-z0-9_.-]+
-    bridge: {span: 10.0}             # required span [m]; other keys: the simulator's
-                                     # bridge section (used by --calibrate only)
-    vehicle: vehicle.yaml            # vehicle file, or inline properties (without
-                                     # model: a quarter car); default: the paper's car
-    signals: {units: g, gravity_included: true, gravity: 9.80665, lowpass_hz: null}
-    processing: {drift_removal: approach, degree: 2, skip_s: 1.0}
-    alignment: {method: none}        # or {method: approach, max_shift: 10.0, scale: false, skip_s: 0.6}
-    reference: baseline              # default: the first pass's state
-    damage_at: 7.0                   # suspected damage position [m] (optional)
-    calibration: {statistic: bdpd_peak, false_alarm_rate: 0.05, road_class: A,
-                  road_spacing: 0.05, wander_sigma: 0.25, snr_db: 60,
-                  truck_sd: 0.0, lead_in: 20.0, seed: 1}
-    passes:
-      - {file: p01.csv, state: baseline, bridge_start: 100.0}
-      - {file: p02.csv, state: 2026-12, bridge_start: 98.7, speed: 24.6}
-
-``bridge_start`` is the position (``position_m``; without that column: metres
-travelled since the first sample) where the first axle reaches the bridge; required
-for CSV, default 0 for netCDF passes (their ``x`` is from the bridge start).
-``processing.skip_s`` defaults to 1.0 s (issue 13 suggested 0.5 s): the paper's
-quarter car's suspension transient decays with tau = 1/(zeta omega) = 0.13 s, and
-a pass entering the record 0.4 s after starting from rest left 31.8 um (10 % of a
-20 % crack's 313 um peak) after a 0.5 s skip, 0.56 um (0.18 %) after 1.0 s
-(tests/test_campaign.py). Record at least ~2 s of approach.
-``speed`` [m/s] only where the file has neither ``position_m`` nor ``speed_mps``.
-States are always strings (YAML would read 2026-06-01 as a date).
+:mod:`bdpd.healthy_campaigns` calibrates the decision (p-values) on simulated
+healthy campaigns run through the same analysis; :func:`campaign_dataset` writes
+``campaign.nc``.
 """
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 import math
-import re
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
-from pathlib import Path
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from bdpd import _checks
 from bdpd.difference import INDICATORS, common_grid, indicators, on_grid
-from bdpd.drift import METHODS as DRIFT_METHODS
 from bdpd.drift import approach_mask, remove_drift
+from bdpd.manifest import (  # noqa: F401 (the campaign API in one place)
+    KEYS,
+    Manifest,
+    PassEntry,
+    input_files,
+    load_manifest,
+    manifest_from_dict,
+)
 from bdpd.recording import (
-    STANDARD_GRAVITY,
-    UNITS,
     RecordedProfile,
     Recording,
     check_covers,
@@ -86,356 +49,13 @@ from bdpd.recording import (
     read_recording,
     sha256,
 )
-from bdpd.registration import MAX_SHIFT, Registration, register
-from bdpd.vehicle import PROPERTY_NAMES, QuarterCar, load_vehicle, vehicle_from_dict
+from bdpd.registration import Registration, register
+
+if TYPE_CHECKING:
+    from bdpd.healthy_campaigns import Calibration
 
 SPACING = 0.025
 """Spacing of the grids ``x`` and ``x_road`` [m] (as :func:`bdpd.difference.common_grid`)."""
-
-RUN_OUT = 0.5
-"""Road simulated beyond a recorded pass's last position [m] (so that it is reached)."""
-
-ALIGNMENT_METHODS = ("none", "approach")
-"""``alignment.method``: none (declared positions), or approach: register every pass
-onto the reference pass by its apparent profile off the span (:mod:`bdpd.registration`,
-issue 18)."""
-
-ALIGNMENT_SKIP_S = 0.6
-"""``alignment.skip_s``: seconds at the start of each record the registration does
-not use [s] (the transient of the inversion from zero initial conditions). Shorter
-than ``processing.skip_s``: the registration fits an offset and a quadratic drift
-itself. On the example campaign (60 m approach, 500 Hz; two realisations of it) the
-shifts of correctly declared passes are within 0.8 mm with 0.6 s, 0.7 mm with 1 s,
-1.9 mm with 0.3 s and 7.7 mm with 0."""
-
-STATISTICS = INDICATORS
-"""``calibration.statistic``: the indicator the p-value is computed from."""
-
-_SECTIONS = {
-    "signals": {
-        "units": (None, "one of m/s2, g"),
-        "gravity_included": (None, "true or false"),
-        "gravity": (STANDARD_GRAVITY, "a number > 0 [m/s2]"),
-        "lowpass_hz": (None, "null or a number > 0 [Hz]"),
-    },
-    "processing": {
-        "drift_removal": ("approach", "one of approach, none"),
-        "degree": (2, "a whole number 0-4"),
-        "skip_s": (1.0, "a number >= 0 [s]"),
-    },
-    "alignment": {
-        "method": ("none", "one of none, approach"),
-        "max_shift": (MAX_SHIFT, "a number > 0 [m]"),
-        "scale": (False, "true or false"),
-        "skip_s": (ALIGNMENT_SKIP_S, "a number >= 0 [s]"),
-    },
-    "calibration": {
-        "statistic": ("bdpd_peak", "one of " + ", ".join(STATISTICS)),
-        "false_alarm_rate": (0.05, "a number in (0, 1)"),
-        "road_class": ("A", "an ISO 8608 class A-H"),
-        "road_spacing": (0.05, "a number > 0 [m]"),
-        "wander_sigma": (0.25, "a number >= 0 [m]"),
-        "snr_db": (60.0, "null or a number [dB]"),
-        "truck_sd": (0.0, "a number >= 0"),
-        "lead_in": (20.0, "a number >= 0 [m]"),
-        "seed": (1, "a whole number >= 0"),
-    },
-}
-KEYS = {
-    "name": "required; letters, digits, _ . -",
-    "bridge": "required mapping with span [m] (and simulator bridge keys)",
-    "vehicle": "vehicle file (path) or mapping of properties; default the paper's car",
-    "reference": "state label; default the first pass's state",
-    "damage_at": "null or suspected damage position [m] on the span",
-    "passes": "required list of {file, state, bridge_start, speed}",
-    **{s: "mapping: " + ", ".join(v) for s, v in _SECTIONS.items()},
-}
-"""Top-level manifest keys and what they hold."""
-
-PASS_KEYS = ("file", "state", "bridge_start", "speed")
-
-
-@dataclass(frozen=True)
-class PassEntry:
-    """One pass of the manifest."""
-
-    file: Path
-    state: str
-    bridge_start: float | None
-    speed: float | None
-
-
-@dataclass(frozen=True, eq=False)
-class Manifest:
-    """A validated campaign manifest (:func:`manifest_from_dict`)."""
-
-    name: str
-    span: float
-    bridge: dict
-    vehicle: object
-    vehicle_file: Path | None
-    signals: dict
-    processing: dict
-    alignment: dict
-    reference: str
-    damage_at: float | None
-    calibration: dict
-    passes: tuple
-    path: Path | None = None
-    raw: dict = field(default_factory=dict)
-
-    @property
-    def states(self) -> tuple[str, ...]:
-        """State labels in order of first appearance, the reference first."""
-        seen = [self.reference]
-        for p in self.passes:
-            if p.state not in seen:
-                seen.append(p.state)
-        return tuple(seen)
-
-
-def _section(where: str, value, spec: dict) -> dict:
-    if value is None:
-        value = {}
-    if not isinstance(value, Mapping):
-        raise ValueError(f"manifest: {where} must be a mapping, got {value!r}")
-    unknown = sorted(set(value) - set(spec))
-    if unknown:
-        raise ValueError(
-            f"manifest: unknown key {where}.{unknown[0]}; allowed: {', '.join(spec)}"
-        )
-    return {k: value.get(k, default) for k, (default, _) in spec.items()}
-
-
-def _bad(key: str, value, allowed: str) -> ValueError:
-    return ValueError(f"manifest: {key} must be {allowed}, got {value!r}")
-
-
-def _number(key, value, *, low=None, low_open=False, high=None, none=False):
-    if value is None and none:
-        return None
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise _bad(key, value, "a number")
-    v = float(value)
-    if not math.isfinite(v):
-        raise _bad(key, value, "finite")
-    if low is not None and (v < low or (low_open and v == low)):
-        raise _bad(key, value, f"{'>' if low_open else '>='} {low:g}")
-    if high is not None and v >= high:
-        raise _bad(key, value, f"< {high:g}")
-    return v
-
-
-def manifest_from_dict(d: Mapping, *, base: Path | None = None) -> Manifest:
-    """Validate a manifest mapping (see the module docstring); paths from ``base``.
-
-    Raises
-    ------
-    ValueError
-        Naming the key (``passes[3].state``, ``signals.units``...) and what is
-        allowed: unknown keys, wrong types, unknown reference state, no passes.
-    """
-    if not isinstance(d, Mapping):
-        raise ValueError("manifest: must be a mapping of keys")
-    unknown = sorted(set(d) - set(KEYS))
-    if unknown:
-        raise ValueError(
-            f"manifest: unknown key {unknown[0]}; allowed: {', '.join(KEYS)}"
-        )
-    base = Path(".") if base is None else Path(base)
-    name = d.get("name")
-    if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9_.-]+", name):
-        raise _bad("name", name, "a name of letters, digits, _ . -")
-    bridge = d.get("bridge")
-    if not isinstance(bridge, Mapping) or "span" not in bridge:
-        raise _bad("bridge", bridge, "a mapping with span [m]")
-    span = _number("bridge.span", bridge["span"], low=0.0, low_open=True)
-    bridge = dict(bridge)
-    # the simulator's bridge keys: checked by the scenario (only span without calibration)
-    from bdpd import scenario
-
-    try:
-        scenario.resolve({"bridge": bridge})
-    except ValueError as err:
-        raise ValueError(f"manifest: bridge: {err}") from None
-    vfile, vehicle = None, QuarterCar()
-    v = d.get("vehicle")
-    if isinstance(v, str):
-        vfile = (base / v).resolve()
-        if not vfile.is_file():
-            raise ValueError(f"manifest: vehicle: {vfile}: no such vehicle file")
-        vehicle = load_vehicle(vfile)
-    elif isinstance(v, Mapping):
-        vd = dict(v) if "model" in v else {"model": "quarter_car", **v}
-        try:
-            vehicle = vehicle_from_dict(vd)
-        except ValueError as err:
-            raise ValueError(f"manifest: vehicle: {err}") from None
-    elif v is not None:
-        raise _bad("vehicle", v, "a vehicle file path or a mapping of properties")
-    sig = _section("signals", d.get("signals"), _SECTIONS["signals"])
-    if sig["units"] is not None and sig["units"] not in UNITS:
-        raise _bad("signals.units", sig["units"], "one of " + ", ".join(UNITS))
-    if sig["gravity_included"] is not None and not isinstance(
-        sig["gravity_included"], bool
-    ):
-        raise _bad("signals.gravity_included", sig["gravity_included"], "true or false")
-    sig["gravity"] = _number("signals.gravity", sig["gravity"], low=0.0, low_open=True)
-    sig["lowpass_hz"] = _number(
-        "signals.lowpass_hz", sig["lowpass_hz"], low=0.0, low_open=True, none=True
-    )
-    proc = _section("processing", d.get("processing"), _SECTIONS["processing"])
-    if proc["drift_removal"] not in DRIFT_METHODS:
-        raise _bad(
-            "processing.drift_removal", proc["drift_removal"], "approach or none"
-        )
-    deg = proc["degree"]
-    if isinstance(deg, bool) or not isinstance(deg, int) or not 0 <= deg <= 4:
-        raise _bad("processing.degree", deg, "a whole number 0-4")
-    proc["skip_s"] = _number("processing.skip_s", proc["skip_s"], low=0.0)
-    ali = _section("alignment", d.get("alignment"), _SECTIONS["alignment"])
-    if ali["method"] not in ALIGNMENT_METHODS:
-        raise _bad(
-            "alignment.method", ali["method"], "one of " + ", ".join(ALIGNMENT_METHODS)
-        )
-    ali["max_shift"] = _number(
-        "alignment.max_shift", ali["max_shift"], low=0.0, low_open=True
-    )
-    if not isinstance(ali["scale"], bool):
-        raise _bad("alignment.scale", ali["scale"], "true or false")
-    ali["skip_s"] = _number("alignment.skip_s", ali["skip_s"], low=0.0)
-    cal = _section("calibration", d.get("calibration"), _SECTIONS["calibration"])
-    if cal["statistic"] not in STATISTICS:
-        raise _bad(
-            "calibration.statistic", cal["statistic"], "one of " + ", ".join(STATISTICS)
-        )
-    cal["false_alarm_rate"] = _number(
-        "calibration.false_alarm_rate",
-        cal["false_alarm_rate"],
-        low=0.0,
-        low_open=True,
-        high=1.0,
-    )
-    from bdpd.road import ISO_CLASSES
-
-    if cal["road_class"] not in ISO_CLASSES:
-        raise _bad(
-            "calibration.road_class",
-            cal["road_class"],
-            "one of " + ", ".join(ISO_CLASSES),
-        )
-    cal["road_spacing"] = _number(
-        "calibration.road_spacing", cal["road_spacing"], low=0.0, low_open=True
-    )
-    cal["wander_sigma"] = _number(
-        "calibration.wander_sigma", cal["wander_sigma"], low=0.0
-    )
-    cal["snr_db"] = _number("calibration.snr_db", cal["snr_db"], none=True)
-    cal["truck_sd"] = _number("calibration.truck_sd", cal["truck_sd"], low=0.0)
-    cal["lead_in"] = _number("calibration.lead_in", cal["lead_in"], low=0.0)
-    seed = cal["seed"]
-    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise _bad("calibration.seed", seed, "a whole number >= 0")
-    damage_at = _number("damage_at", d.get("damage_at"), low=0.0, none=True)
-    if damage_at is not None and damage_at > span:
-        raise _bad("damage_at", damage_at, f"on the span [0, {span:g}] m")
-    raw_passes = d.get("passes")
-    if not isinstance(raw_passes, list) or not raw_passes:
-        raise _bad("passes", raw_passes, "a non-empty list of {file, state, ...}")
-    passes = []
-    for i, p in enumerate(raw_passes):
-        where = f"passes[{i}]"
-        if not isinstance(p, Mapping):
-            raise _bad(where, p, "a mapping {file, state, bridge_start, speed}")
-        bad = sorted(set(p) - set(PASS_KEYS))
-        if bad:
-            raise ValueError(
-                f"manifest: unknown key {where}.{bad[0]}; allowed: {', '.join(PASS_KEYS)}"
-            )
-        for key in ("file", "state"):
-            if key not in p:
-                raise ValueError(f"manifest: {where}.{key} is required")
-        if not isinstance(p["file"], str):
-            raise _bad(f"{where}.file", p["file"], "a path")
-        state = p["state"]
-        if (
-            isinstance(state, bool)
-            or state is None
-            or isinstance(state, Mapping | list)
-        ):
-            raise _bad(f"{where}.state", state, "a label")
-        f = (base / p["file"]).resolve()
-        bs = _number(f"{where}.bridge_start", p.get("bridge_start"), none=True)
-        if bs is None and f.suffix != ".nc":
-            raise ValueError(
-                f"manifest: {where}.bridge_start is required for a CSV pass ({p['file']})"
-            )
-        sp = _number(
-            f"{where}.speed", p.get("speed"), low=0.0, low_open=True, none=True
-        )
-        passes.append(PassEntry(f, str(state), bs, sp))
-    states = [p.state for p in passes]
-    ref = d.get("reference", states[0])
-    if ref is None or isinstance(ref, bool | Mapping | list):
-        raise _bad("reference", ref, "a state label")
-    ref = str(ref)
-    if ref not in states:
-        raise ValueError(
-            f"manifest: reference {ref!r} is not the state of any pass; states: "
-            f"{', '.join(dict.fromkeys(states))}"
-        )
-    return Manifest(
-        name=name,
-        span=span,
-        bridge=bridge,
-        vehicle=vehicle,
-        vehicle_file=vfile,
-        signals=sig,
-        processing=proc,
-        alignment=ali,
-        reference=ref,
-        damage_at=damage_at,
-        calibration=cal,
-        passes=tuple(passes),
-        raw=copy.deepcopy(dict(d)),
-    )
-
-
-def load_manifest(path: str | Path) -> Manifest:
-    """Read and validate a YAML manifest; states and dates are read as strings."""
-    import yaml
-
-    from bdpd.vehicle.files import _yaml_loader
-
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"{path}: no such manifest")
-    loader = _yaml_loader()
-    # dates stay strings: drop the timestamp resolver
-    loader.yaml_implicit_resolvers = {
-        k: [r for r in v if r[0] != "tag:yaml.org,2002:timestamp"]
-        for k, v in loader.yaml_implicit_resolvers.items()
-    }
-    try:
-        d = yaml.load(path.read_text(), Loader=loader)  # noqa: S506 (safe loader)
-    except yaml.YAMLError as err:
-        raise ValueError(f"{path}: not valid YAML ({err})") from None
-    try:
-        m = manifest_from_dict(d, base=path.parent)
-    except ValueError as err:
-        raise ValueError(f"{path}: {err}") from None
-    return Manifest(**{**m.__dict__, "path": path.resolve()})
-
-
-def input_files(m: Manifest) -> list[Path]:
-    """The manifest, the vehicle file and every pass file (workflow inputs)."""
-    files = [m.path] if m.path else []
-    if m.vehicle_file:
-        files.append(m.vehicle_file)
-    return files + [p.file for p in m.passes]
-
-
-# -- analysis --------------------------------------------------------------------
 
 
 @dataclass(frozen=True, eq=False)
@@ -481,7 +101,6 @@ def align(
     *,
     ref_index: int,
     span: float,
-    skip_s: float = 0.0,
 ) -> tuple[list[Pass], list[Registration]]:
     """Passes aligned along the road before drift removal, and their registrations.
 
@@ -503,6 +122,7 @@ def align(
             regs.append(Registration.identity())
             continue
         prof = p.profile
+        skip_s = alignment["skip_s"]
         skip = max(_skip_m(ref, skip_s), _skip_m(prof, skip_s))
         try:
             reg = register(
@@ -518,8 +138,8 @@ def align(
             u = reg.to_reference(prof.contact_x[:, 0], name=str(p.recording.path))
         except ValueError as err:
             raise ValueError(f"alignment: {err}") from None
-        new = replace(prof, x=u + prof.offsets[0])
-        out.append(replace(p, profile=new))
+        new = dataclasses.replace(prof, x=u + prof.offsets[0])
+        out.append(dataclasses.replace(p, profile=new))
         regs.append(reg)
     return out, regs
 
@@ -609,13 +229,7 @@ def analyse_passes(passes: list[Pass], m: Manifest) -> CampaignResult:
     states = tuple(dict.fromkeys([m.reference] + [p.state for p in passes]))
     ref_index = next(i for i, p in enumerate(passes) if p.state == m.reference)
     declared = [p.profile for p in passes]
-    passes, registrations = align(
-        passes,
-        m.alignment,
-        ref_index=ref_index,
-        span=m.span,
-        skip_s=m.alignment["skip_s"],
-    )
+    passes, registrations = align(passes, m.alignment, ref_index=ref_index, span=m.span)
     corrected = drift_correct(passes, ref_index, m.processing)
     x = common_grid(m.span, spacing=SPACING)
     h = x[1] - x[0]
@@ -676,278 +290,60 @@ def analyse(m: Manifest) -> CampaignResult:
     return analyse_passes(read_passes(m), m)
 
 
-# -- calibration -----------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class PassPlan:
-    """What a simulated pass copies from a recorded one."""
-
-    state: str
-    speed: float  # mean speed over the record [m/s]
-    dt: float  # [s]
-    start: float  # first sample's position from the bridge start [m] (< 0)
-    end: float  # last sample's position [m] (>= span)
-
-
-def plan_of(passes: list[Pass]) -> list[PassPlan]:
-    """The recorded passes' states, speeds, sampling and extent (what is simulated)."""
-    out = []
-    for p in passes:
-        x, t = p.profile.x, p.profile.time
-        out.append(
-            PassPlan(
-                p.state,
-                float((x[-1] - x[0]) / (t[-1] - t[0])),
-                p.recording.dt,
-                float(x[0]),
-                float(x[-1]),
-            )
-        )
-    return out
-
-
-def simulated_scenario(m: Manifest, plan: PassPlan, *, lead_in: float) -> dict:
-    """The scenario (:func:`bdpd.scenario.resolve`) of one simulated pass."""
-    from bdpd import scenario
-
-    if not isinstance(m.vehicle, QuarterCar):
-        raise ValueError(
-            "--calibrate supports the quarter car only (the simulated campaigns of a "
-            "multi-axle vehicle are not implemented)"
-        )
-    cal = m.calibration
-    bridge = {k: v for k, v in m.bridge.items()}
-    return scenario.resolve(
-        {
-            "bridge": bridge,
-            "vehicle": {
-                **{k: getattr(m.vehicle, k) for k in PROPERTY_NAMES},
-                "speed": plan.speed,
-            },
-            "road": {
-                "class": cal["road_class"],
-                "spacing": cal["road_spacing"],
-                "approach": -plan.start + lead_in,
-                "exit": max(0.0, plan.end - m.span) + RUN_OUT,
-            },
-            "measurement": {"dt": plan.dt, "snr_db": cal["snr_db"]},
-            "inversion": {"initial_conditions": "zero"},
-        }
-    )
-
-
-def simulate_campaign(
-    m: Manifest,
-    plans: list[PassPlan],
-    *,
-    seed,
-    cache=None,
-    damage: Mapping | None = None,
-    damaged_states: tuple = (),
-    bias=0.0,
-    lead_ins=None,
-) -> list[Pass]:
-    """One simulated campaign of the manifest's bridge and vehicle, as passes.
-
-    One random ISO 8608 road (``calibration.road_class``) for the whole campaign;
-    each pass at its plan's speed and sampling, at its own transverse wander
-    N(0, ``wander_sigma``), with its own sensor noise (``snr_db``), starting from
-    rest ``lead_in`` metres before the recorded stretch (so it enters it in its own
-    state), cropped to the recorded stretch and inverted from zero; the true vehicle
-    is the declared one with properties multiplied by N(1, ``truck_sd``) factors
-    (one draw per campaign), the inversion uses the declared one. ``bias`` [m s-2]
-    is added to every accelerometer (the analysis never knows it); ``lead_ins``
-    [m], one per pass, replace ``calibration.lead_in``. States in
-    ``damaged_states`` cross the bridge with ``damage`` (scenario damage keys).
-
-    Seeds: ``seed`` is spawned into road, truck, then one stream per pass (wander,
-    noise).
-    """
-    from bdpd import scenario
-    from bdpd.noise import add_channel_noise
-    from bdpd.truck_errors import multiplier_dicts, sample_multipliers
-
-    cal = m.calibration
-    cache = scenario.ModelCache(max_size=len(plans) + 2) if cache is None else cache
-    ss = (
-        np.random.SeedSequence(seed)
-        if not isinstance(seed, np.random.SeedSequence)
-        else seed
-    )
-    road_ss, truck_ss, *pass_ss = ss.spawn(2 + len(plans))
-    s0 = simulated_scenario(m, plans[0], lead_in=cal["lead_in"])
-    longest = max(plans, key=lambda p: -p.start + p.end)
-    s_road = copy.deepcopy(s0)
-    lead = [cal["lead_in"]] * len(plans) if lead_ins is None else list(lead_ins)
-    if len(lead) != len(plans):
-        raise ValueError("lead_ins must give one lead-in per pass")
-    s_road["road"]["approach"] = max(
-        -p.start + li for p, li in zip(plans, lead, strict=True)
-    )
-    s_road["road"]["exit"] = max(0.0, longest.end - m.span) + RUN_OUT
-    carpet, y_nominal = _carpet(s_road, cal["wander_sigma"], seed=road_ss)
-    q = sample_multipliers(1, sd=cal["truck_sd"], seed=truck_ss)
-    truth = m.vehicle.scaled(**multiplier_dicts(q)[0])
-    out = []
-    for i, (plan, pss) in enumerate(zip(plans, pass_ss, strict=True)):
-        s = simulated_scenario(m, plan, lead_in=lead[i])
-        damaged = plan.state in damaged_states
-        if damaged:
-            s = scenario.resolve({**s, "damage": {**s["damage"], **dict(damage or {})}})
-        wander_ss, noise_ss = pss.spawn(2)
-        wander = (
-            cal["wander_sigma"] * np.random.default_rng(wander_ss).standard_normal()
-        )
-        s["measurement"]["snr_db"] = None
-        if y_nominal is None:  # a plate: the wheel's place on the deck matters
-            s["wander"]["baseline"] = float(wander)
-            y = scenario.wheel_position(s, "baseline")
-        else:
-            y = float(np.clip(y_nominal + wander, carpet.y[0], carpet.y[-1]))
-        res = cache.forward(s, damaged=damaged, y=y, carpet=carpet, vehicle=truth)
-        keep = (res.x >= plan.start - 1e-9) & (res.x <= max(plan.end, m.span) + 1e-9)
-        b = np.broadcast_to(np.asarray(bias, dtype=float), (len(plans), 2))[i]
-        acc = (
-            add_channel_noise(
-                np.stack([res.body_acceleration[keep], res.axle_acceleration[keep]]),
-                snr_db=cal["snr_db"],
-                seed=noise_ss,
-            )
-            + b[:, None]
-        )
-        rec = Recording(
-            path=f"simulated pass {i + 1}",
-            time=res.time[keep] - res.time[keep][0],
-            dt=plan.dt,
-            sensors={"body_acceleration": acc[0], "axle_acceleration": acc[1]},
-            position=res.x[keep],
-            speed=None,
-            kind="simulated",
-        )
-        out.append(_pass(f"sim{i + 1}", plan.state, rec, res.x[keep], m))
-    return out
-
-
-STRIP_SIGMAS = 6.0
-"""Half-width of the simulated road strip in wander standard deviations."""
-
-
-def _carpet(s: Mapping, wander_sigma: float, *, seed):
-    """(road carpet, nominal wheel position y) of a simulated campaign.
-
-    On a beam only the road under the wheel matters, and an isotropic random road is
-    homogeneous across the lane: the carpet is drawn over a strip of +-
-    :data:`STRIP_SIGMAS` wander sigmas (at least 0.1 m) around the wheel path, with
-    the same joint law of its tracks as the full lane's, at a fraction of the cost
-    (the carpet's per-frequency Cholesky factor grows with the cube of its tracks).
-    A plate deck gets the whole lane and the scenario's wheel position (y None).
-    """
-    from bdpd import scenario
-    from bdpd.road import iso8608_carpet
-
-    if s["bridge"]["model"] == "plate":
-        return scenario.scenario_carpet(s, seed=seed), None
-    r = s["road"]
-    half = max(0.1, STRIP_SIGMAS * wander_sigma)
-    width = 2 * r["spacing"] * math.ceil(half / r["spacing"])
-    carpet = iso8608_carpet(
-        -r["approach"] - 1.0,
-        scenario.bridge_length(s) + r["exit"] + 1.0,
-        lane_width=width,
-        road_class=r["class"],
-        gd_n0=r["gd_n0"],
-        spacing=r["spacing"],
-        coherence=r["carpet"],
-        seed=seed,
-    )
-    return carpet, 0.5 * width
-
-
-@dataclass(frozen=True, eq=False)
-class Calibration:
-    """Simulated healthy campaigns and what they say about the observed one."""
-
-    statistic: str
-    false_alarm_rate: float
-    simulated: np.ndarray  # (N, state) the statistic of each simulated campaign
-    band: np.ndarray  # (2, state, x) pointwise alpha/2 and 1 - alpha/2 BDPD quantiles
-    threshold: np.ndarray  # (state,) NaN for the reference
-    p_value: np.ndarray  # (state,) NaN for the reference
-    seed: int
-
-
-def threshold_of(simulated: np.ndarray, alpha: float) -> float:
-    """The m-th largest simulated value, m = floor(alpha (N + 1)).
-
-    An observed statistic exceeds it exactly when its p-value ``(k + 1)/(N + 1)`` is
-    at most alpha.
-    """
-    n = simulated.size
-    mth = int(math.floor(alpha * (n + 1) + 1e-12))
-    if mth < 1:
-        raise ValueError(
-            f"--calibrate {n} is too few simulated campaigns for false_alarm_rate "
-            f"{alpha:g}: need at least {math.ceil(1 / alpha - 1)}"
-        )
-    return float(np.sort(simulated)[::-1][mth - 1])
-
-
-def p_value(observed: float, simulated: np.ndarray) -> float:
-    """(k + 1)/(N + 1), k the simulated values >= ``observed``."""
-    return float((np.sum(simulated >= observed) + 1) / (simulated.size + 1))
-
-
-def check_calibration(m: Manifest, n: int) -> int:
-    """Refuse, before any work, a calibration that cannot be run; returns ``n``."""
-    n = _checks.positive_int("--calibrate", n)
-    if not isinstance(m.vehicle, QuarterCar):
-        raise ValueError(
-            "--calibrate supports the quarter car only (the simulated campaigns of a "
-            "multi-axle vehicle are not implemented)"
-        )
-    threshold_of(np.zeros(n), m.calibration["false_alarm_rate"])
-    return n
-
-
-def calibrate(
-    m: Manifest, result: CampaignResult, passes: list[Pass], n: int, *, log=None
-) -> Calibration:
-    """N simulated healthy campaigns like the observed one; thresholds and p-values.
-
-    The simulated campaigns copy the observed passes' states, speeds, sampling and
-    recorded extent (:func:`plan_of`) -- what the recordings show, never a truth --
-    and draw the road, wander, noise and vehicle errors of the ``calibration``
-    section (:func:`simulate_campaign`); seeds ``SeedSequence(calibration.seed)
-    .spawn(n)``, one per campaign, so results do not depend on how they are run.
-    """
-    from bdpd import scenario
-
-    n = check_calibration(m, n)
-    cal = m.calibration
-    alpha = cal["false_alarm_rate"]
-    threshold_of(np.zeros(n), alpha)  # refuse too few campaigns before any work
-    plans = plan_of(passes)
-    cache = scenario.ModelCache(max_size=len(plans) + 2)
-    stat = cal["statistic"]
-    sims, curves = [], []
-    for j, ss in enumerate(np.random.SeedSequence(cal["seed"]).spawn(n)):
-        sim = analyse_passes(simulate_campaign(m, plans, seed=ss, cache=cache), m)
-        sims.append(sim.indicators[stat])
-        curves.append(sim.bdpd)
-        if log is not None and (j + 1) % 20 == 0:
-            log(f"calibration: {j + 1}/{n} simulated campaigns")
-    sims, curves = np.array(sims), np.array(curves)
-    thr = np.full(len(result.states), np.nan)
-    pv = np.full(len(result.states), np.nan)
-    for j in range(1, len(result.states)):
-        thr[j] = threshold_of(sims[:, j], alpha)
-        pv[j] = p_value(float(result.indicators[stat][j]), sims[:, j])
-    band = np.quantile(curves, [alpha / 2, 1 - alpha / 2], axis=0)
-    return Calibration(stat, alpha, sims, band, thr, pv, cal["seed"])
-
-
 # -- output ----------------------------------------------------------------------
+
+
+def _alignment_variables(dv: dict, attrs: dict, m: Manifest, result, cf) -> None:
+    """``shift(pass)``, ``scale(pass)``, the registration's quality (NaN for the
+    reference pass) and the declared APs, into the data variables ``dv``."""
+    import json
+
+    regs = result.registrations
+    ref = "; NaN: the reference pass"
+    for name, units, text in (
+        ("shift", "m", "registration shift: x_declared = shift + scale * x_ref"),
+        ("scale", "1", "registration scale: x_declared = shift + scale * x_ref"),
+        (
+            "registration_correlation",
+            "1",
+            "peak correlation of the pass's and the reference's AP slopes off the "
+            "span" + ref,
+        ),
+        (
+            "registration_sharpness",
+            "1",
+            "1 - second peak / peak of the registration's cross-correlation" + ref,
+        ),
+        (
+            "registration_significance",
+            "1",
+            "robust z-score of the cross-correlation's peak against its other lags"
+            + ref,
+        ),
+        ("registration_overlap", "m", "road compared by the registration" + ref),
+    ):
+        values = np.array(
+            [getattr(r, name.removeprefix("registration_")) for r in regs], dtype=float
+        )
+        quality = name.startswith("registration_")
+        if quality:
+            values[result.pass_states.index(m.reference)] = np.nan
+        dv[name] = (
+            ("pass",),
+            values,
+            cf(units, text, **({"allow_missing": 1} if quality else {})),
+        )
+    dv["declared_apparent_profile"] = (
+        ("pass", "x_road"),
+        result.declared_profile,
+        cf(
+            "m",
+            "first contact's apparent profile at the declared positions, before "
+            "alignment and drift removal (NaN: not recorded)",
+            allow_missing=1,
+        ),
+    )
+    attrs["alignment"] = json.dumps(m.alignment, sort_keys=True)
 
 
 def campaign_dataset(
@@ -1027,51 +423,7 @@ def campaign_dataset(
         "truth": "none: the analysis sees only the recorded signals and the declared models",
     }
     if m.alignment["method"] != "none":
-        regs = result.registrations
-        ref = "; NaN: the reference pass"
-        for name, units, text in (
-            ("shift", "m", "registration shift: x_declared = shift + scale * x_ref"),
-            ("scale", "1", "registration scale: x_declared = shift + scale * x_ref"),
-            (
-                "registration_correlation",
-                "1",
-                "peak correlation of the pass's and the reference's AP slopes off "
-                "the span" + ref,
-            ),
-            (
-                "registration_sharpness",
-                "1",
-                "1 - second peak / peak of the registration's cross-correlation" + ref,
-            ),
-            (
-                "registration_significance",
-                "1",
-                "robust z-score of the cross-correlation's peak against its other "
-                "lags" + ref,
-            ),
-            ("registration_overlap", "m", "road compared by the registration" + ref),
-        ):
-            field_ = name.removeprefix("registration_")
-            values = np.array([getattr(r, field_) for r in regs], dtype=float)
-            quality = name.startswith("registration_")
-            if quality:
-                values[result.pass_states.index(m.reference)] = np.nan
-            dv[name] = (
-                ("pass",),
-                values,
-                cf(units, text, **({"allow_missing": 1} if quality else {})),
-            )
-        dv["declared_apparent_profile"] = (
-            ("pass", "x_road"),
-            result.declared_profile,
-            cf(
-                "m",
-                "first contact's apparent profile at the declared positions, before "
-                "alignment and drift removal (NaN: not recorded)",
-                allow_missing=1,
-            ),
-        )
-        attrs["alignment"] = json.dumps(m.alignment, sort_keys=True)
+        _alignment_variables(dv, attrs, m, result, cf)
     if calibration is not None:
         c = calibration
         dv["threshold"] = (
