@@ -11,6 +11,10 @@ deterministic function of its factors). Results therefore depend neither on chun
 nor on ``-j``.
 
 The stream numbers are part of the results: changing one changes every draw of it.
+A pair's own seed is split further in :func:`bdpd.scenario.run_pair`: road carpet,
+baseline noise, monitoring noise, then -- only when positioning errors are drawn
+(``measurement.chainage_error_sd``/``chainage_scale_sd``) -- a fourth child for them,
+spawned after the others so that their values do not change.
 """
 
 from __future__ import annotations
