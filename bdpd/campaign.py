@@ -5,8 +5,9 @@ For a validated manifest (:mod:`bdpd.manifest`), :func:`analyse`
 1. reads every pass (:func:`bdpd.recording.read_recording`) and inverts it from zero
    initial conditions (Eqs. 8-9; the vehicle's state at the start of a recording is
    unknown);
-2. aligns the passes (``alignment``; today only ``method: none`` -- the hook where a
-   registration step is applied, :func:`align`);
+2. aligns the passes (``alignment``, :func:`align`): ``method: none`` takes the
+   declared positions as they are; ``approach`` registers every pass onto the
+   reference pass by its AP off the span (:mod:`bdpd.registration`, issue 18);
 3. removes each pass's drift against the reference pass on the approach
    (:mod:`bdpd.drift`; ``processing``; :func:`drift_correct`);
 4. interpolates the APs onto the common road grid ``x_road`` (the recorded approach
@@ -48,6 +49,7 @@ from bdpd.recording import (
     read_recording,
     sha256,
 )
+from bdpd.registration import Registration, register
 
 if TYPE_CHECKING:
     from bdpd.healthy_campaigns import Calibration
@@ -93,16 +95,58 @@ def _pass(name, state, rec, x, m) -> Pass:
     return Pass(name, state, prof, rec)
 
 
-def align(passes: list[Pass], alignment: Mapping) -> list[Pass]:
-    """Registration hook: passes aligned along the road before drift removal.
+def align(
+    passes: list[Pass],
+    alignment: Mapping,
+    *,
+    ref_index: int,
+    span: float,
+) -> tuple[list[Pass], list[Registration]]:
+    """Passes aligned along the road before drift removal, and their registrations.
 
-    ``method: none`` returns them unchanged. A registration method (issue 18) shifts
-    (or stretches) each pass's positions ``profile.x`` onto the reference pass's,
-    here, before the drift removal and the averaging.
+    ``method: none`` returns them unchanged (every registration the identity).
+    ``method: approach`` registers each pass's first-contact AP onto the reference
+    pass's over the road off the span (:func:`bdpd.registration.register`, with
+    ``max_shift``, ``scale``, the first ``skip_s`` seconds of each record cut) and
+    maps its positions onto the reference's, ``x -> (x - shift) / scale`` (the axle
+    spacing is physical and kept). A flagged (ambiguous) registration is refused
+    naming the pass file.
     """
     if alignment["method"] == "none":
-        return passes
-    raise ValueError(f"alignment.method {alignment['method']!r} is not implemented")
+        return passes, [Registration.identity() for _ in passes]
+    ref = passes[ref_index].profile
+    out, regs = [], []
+    for i, p in enumerate(passes):
+        if i == ref_index:
+            out.append(p)
+            regs.append(Registration.identity())
+            continue
+        prof = p.profile
+        skip_s = alignment["skip_s"]
+        skip = max(_skip_m(ref, skip_s), _skip_m(prof, skip_s))
+        try:
+            reg = register(
+                ref.contact_x[:, 0],
+                ref.ap2d[:, 0],
+                prof.contact_x[:, 0],
+                prof.ap2d[:, 0],
+                span=span,
+                max_shift=alignment["max_shift"],
+                scale=alignment["scale"],
+                skip=skip,
+            )
+            u = reg.to_reference(prof.contact_x[:, 0], name=str(p.recording.path))
+        except ValueError as err:
+            raise ValueError(f"alignment: {err}") from None
+        new = dataclasses.replace(prof, x=u + prof.offsets[0])
+        out.append(dataclasses.replace(p, profile=new))
+        regs.append(reg)
+    return out, regs
+
+
+def _skip_m(prof: RecordedProfile, skip_s: float) -> float:
+    """Metres travelled in the first ``skip_s`` seconds of a record."""
+    return float(np.interp(prof.time[0] + skip_s, prof.time, prof.x) - prof.x[0])
 
 
 def _ref_at(ref: RecordedProfile, c: int, xq: np.ndarray, *, skip_s: float):
@@ -175,13 +219,17 @@ class CampaignResult:
     bdpd_contact: np.ndarray  # (state, contact, x)
     bdpd: np.ndarray  # (state, x), contact-averaged
     indicators: dict  # name -> (state,)
+    registrations: tuple = ()  # Registration of each pass (alignment)
+    declared_profile: np.ndarray | None = None  # (pass, x_road): first contact's
+    # AP at the declared positions, before alignment and drift removal
 
 
 def analyse_passes(passes: list[Pass], m: Manifest) -> CampaignResult:
     """Steps 2-4 of the module docstring for passes already read and inverted."""
-    passes = align(passes, m.alignment)
     states = tuple(dict.fromkeys([m.reference] + [p.state for p in passes]))
     ref_index = next(i for i, p in enumerate(passes) if p.state == m.reference)
+    declared = [p.profile for p in passes]
+    passes, registrations = align(passes, m.alignment, ref_index=ref_index, span=m.span)
     corrected = drift_correct(passes, ref_index, m.processing)
     x = common_grid(m.span, spacing=SPACING)
     h = x[1] - x[0]
@@ -221,7 +269,20 @@ def analyse_passes(passes: list[Pass], m: Manifest) -> CampaignResult:
         bdpd_contact=bc,
         bdpd=b,
         indicators=ind,
+        registrations=tuple(registrations),
+        declared_profile=_road_profiles(declared, x_road),
     )
+
+
+def _road_profiles(profiles: list[RecordedProfile], x_road: np.ndarray) -> np.ndarray:
+    """(pass, x_road) first-contact AP on ``x_road``, NaN where a pass has no sample
+    (linear: for the alignment figure only)."""
+    out = np.full((len(profiles), x_road.size), np.nan)
+    for i, prof in enumerate(profiles):
+        xc, ap = prof.contact_x[:, 0], prof.ap2d[:, 0]
+        inside = (x_road >= xc[0]) & (x_road <= xc[-1])
+        out[i, inside] = np.interp(x_road[inside], xc, ap)
+    return out
 
 
 def analyse(m: Manifest) -> CampaignResult:
@@ -230,6 +291,59 @@ def analyse(m: Manifest) -> CampaignResult:
 
 
 # -- output ----------------------------------------------------------------------
+
+
+def _alignment_variables(dv: dict, attrs: dict, m: Manifest, result, cf) -> None:
+    """``shift(pass)``, ``scale(pass)``, the registration's quality (NaN for the
+    reference pass) and the declared APs, into the data variables ``dv``."""
+    import json
+
+    regs = result.registrations
+    ref = "; NaN: the reference pass"
+    for name, units, text in (
+        ("shift", "m", "registration shift: x_declared = shift + scale * x_ref"),
+        ("scale", "1", "registration scale: x_declared = shift + scale * x_ref"),
+        (
+            "registration_correlation",
+            "1",
+            "peak correlation of the pass's and the reference's AP slopes off the "
+            "span" + ref,
+        ),
+        (
+            "registration_sharpness",
+            "1",
+            "1 - second peak / peak of the registration's cross-correlation" + ref,
+        ),
+        (
+            "registration_significance",
+            "1",
+            "robust z-score of the cross-correlation's peak against its other lags"
+            + ref,
+        ),
+        ("registration_overlap", "m", "road compared by the registration" + ref),
+    ):
+        values = np.array(
+            [getattr(r, name.removeprefix("registration_")) for r in regs], dtype=float
+        )
+        quality = name.startswith("registration_")
+        if quality:
+            values[result.pass_states.index(m.reference)] = np.nan
+        dv[name] = (
+            ("pass",),
+            values,
+            cf(units, text, **({"allow_missing": 1} if quality else {})),
+        )
+    dv["declared_apparent_profile"] = (
+        ("pass", "x_road"),
+        result.declared_profile,
+        cf(
+            "m",
+            "first contact's apparent profile at the declared positions, before "
+            "alignment and drift removal (NaN: not recorded)",
+            allow_missing=1,
+        ),
+    )
+    attrs["alignment"] = json.dumps(m.alignment, sort_keys=True)
 
 
 def campaign_dataset(
@@ -308,6 +422,8 @@ def campaign_dataset(
         ),
         "truth": "none: the analysis sees only the recorded signals and the declared models",
     }
+    if m.alignment["method"] != "none":
+        _alignment_variables(dv, attrs, m, result, cf)
     if calibration is not None:
         c = calibration
         dv["threshold"] = (

@@ -15,7 +15,8 @@ Manifest keys (:data:`KEYS`; paths relative to the manifest)::
                                      # model: a quarter car); default: the paper's car
     signals: {units: g, gravity_included: true, gravity: 9.80665, lowpass_hz: null}
     processing: {drift_removal: approach, degree: 2, skip_s: 1.0}
-    alignment: {method: none}        # registration hook (only none today)
+    alignment: {method: none}        # or {method: approach, max_shift: 10.0,
+                                     #     scale: false, skip_s: 0.6}: bdpd.registration
     reference: baseline              # default: the first pass's state
     damage_at: 7.0                   # suspected damage position [m] (optional)
     calibration: {statistic: bdpd_peak, false_alarm_rate: 0.05, road_class: A,
@@ -49,10 +50,21 @@ from pathlib import Path
 from bdpd.difference import INDICATORS
 from bdpd.drift import METHODS as DRIFT_METHODS
 from bdpd.recording import STANDARD_GRAVITY, UNITS
+from bdpd.registration import MAX_SHIFT
 from bdpd.vehicle import QuarterCar, load_vehicle, vehicle_from_dict
 
-ALIGNMENT_METHODS = ("none",)
-"""``alignment.method``: registration of the passes (issue 18 adds methods)."""
+ALIGNMENT_METHODS = ("none", "approach")
+"""``alignment.method``: none (declared positions), or approach: register every pass
+onto the reference pass by its apparent profile off the span (:mod:`bdpd.registration`,
+issue 18)."""
+
+ALIGNMENT_SKIP_S = 0.6
+"""``alignment.skip_s``: seconds at the start of each record the registration does
+not use [s] (the transient of the inversion from zero initial conditions). Shorter
+than ``processing.skip_s``: the registration fits an offset and a quadratic drift
+itself. On the example campaign (60 m approach, 500 Hz; two realisations of it) the
+shifts of correctly declared passes are within 0.8 mm with 0.6 s, 0.7 mm with 1 s,
+1.9 mm with 0.3 s and 7.7 mm with 0."""
 
 STATISTICS = INDICATORS
 """``calibration.statistic``: the indicator the p-value is computed from."""
@@ -69,7 +81,12 @@ _SECTIONS = {
         "degree": (2, "a whole number 0-4"),
         "skip_s": (1.0, "a number >= 0 [s]"),
     },
-    "alignment": {"method": ("none", "none")},
+    "alignment": {
+        "method": ("none", "one of none, approach"),
+        "max_shift": (MAX_SHIFT, "a number > 0 [m]"),
+        "scale": (False, "true or false"),
+        "skip_s": (ALIGNMENT_SKIP_S, "a number >= 0 [s]"),
+    },
     "calibration": {
         "statistic": ("bdpd_peak", "one of " + ", ".join(STATISTICS)),
         "false_alarm_rate": (0.05, "a number in (0, 1)"),
@@ -239,6 +256,12 @@ def manifest_from_dict(d: Mapping, *, base: Path | None = None) -> Manifest:
         raise _bad(
             "alignment.method", ali["method"], "one of " + ", ".join(ALIGNMENT_METHODS)
         )
+    ali["max_shift"] = _number(
+        "alignment.max_shift", ali["max_shift"], low=0.0, low_open=True
+    )
+    if not isinstance(ali["scale"], bool):
+        raise _bad("alignment.scale", ali["scale"], "true or false")
+    ali["skip_s"] = _number("alignment.skip_s", ali["skip_s"], low=0.0)
     cal = _section("calibration", d.get("calibration"), _SECTIONS["calibration"])
     if cal["statistic"] not in STATISTICS:
         raise _bad(

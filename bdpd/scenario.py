@@ -13,8 +13,20 @@ bridge displacement. Same scenario and seed → the same result, bit for bit.
 
 Seeds: the pair's seed (int or SeedSequence) is split with ``SeedSequence.spawn``
 into independent streams for the road carpet, the baseline noise and the monitoring
-noise, in that order. A study that wants common random numbers (one road for every
-sample) passes its own ``carpet``.
+noise, in that order, and -- only when ``measurement.chainage_error_sd`` or
+``measurement.chainage_scale_sd`` is not 0 -- a fourth, spawned after them (so the
+first three keep their values), for the passes' positioning errors. A study that
+wants common random numbers (one road for every sample) passes its own ``carpet``.
+
+Positioning along the road (issue 18): each pass's declared positions are
+``e + (1 + k) x`` of its true positions ``x``, with ``e ~ N(0,
+chainage_error_sd)`` and ``k ~ N(0, chainage_scale_sd)`` per pass. The BDPD is taken
+at the declared positions, or with ``measurement.registration`` after registering the
+monitoring pass onto the baseline pass (:mod:`bdpd.registration`): the baseline pass
+of the pair is the reference, as the first pass of the reference state is in a
+campaign (a separate noise-free, correctly placed reference would be an oracle), so
+its own error ``e`` stays in the BDPD -- the whole curve moves by it along the span,
+which ``bdpd_error`` (against the truth at the true positions) counts.
 """
 
 import dataclasses
@@ -34,6 +46,7 @@ from bdpd.inversion import apparent_profile
 from bdpd.measurement import MeasuredPass, measure_pass
 from bdpd.modal import BridgeFE, ModalBridge, modal_bridge
 from bdpd.noise import add_channel_noise
+from bdpd.registration import Registration, register
 from bdpd.road import Carpet, SmoothProfile, iso8608_carpet
 from bdpd.simulation import beam_damage
 from bdpd.vbi import AxleCrossing, Crossing, axle_crossing, crossing, simulate_pass
@@ -95,6 +108,7 @@ def _validate(s: dict) -> None:
     _validate_vehicle(s)
     _validate_motion(s)
     _validate_wheels(s)
+    _validate_registration(s)
 
 
 SUPPORT_RULE_KEYS = (
@@ -132,8 +146,8 @@ def resolve_changes(base: Mapping, changes: Mapping) -> dict:
     The same result and the same errors as resolving the merged scenario, at a
     fraction of the cost: only the changed keys are checked by their spec, and the
     cross-field rules that read one of them (:data:`SUPPORT_RULE_KEYS`,
-    :data:`VEHICLE_RULE_KEYS`, :data:`MOTION_RULE_KEYS`; the wheel positions
-    always) run again.
+    :data:`VEHICLE_RULE_KEYS`, :data:`MOTION_RULE_KEYS`; the wheel positions and
+    the registration's road always) run again.
     """
     s = {section: dict(values) for section, values in base.items()}
     for path, value in changes.items():
@@ -154,6 +168,7 @@ def resolve_changes(base: Mapping, changes: Mapping) -> dict:
     if touched(MOTION_RULE_KEYS):
         _validate_motion(s)
     _validate_wheels(s)
+    _validate_registration(s)
     return s
 
 
@@ -230,6 +245,36 @@ def _validate_supports(s: dict) -> None:
         raise ValueError(
             "damage.bearing_stiffness and damage.bearing_rotational_stiffness need "
             "damage.bearing (which support)"
+        )
+
+
+def _validate_registration(s: dict) -> None:
+    """Registration needs a rough road and enough of it off the span."""
+    from bdpd.registration import MIN_OVERLAP
+
+    m, r = s["measurement"], s["road"]
+    positioning = m["chainage_error_sd"] > 0 or m["chainage_scale_sd"] > 0
+    if (positioning or m["registration"] != "none") and axle_spacing(s) is not None:
+        key = "registration" if m["registration"] != "none" else "chainage_error_sd"
+        raise ValueError(
+            f"measurement.{key}: positioning errors and registration are implemented "
+            f"for the quarter car only, not vehicle.model {s['vehicle']['model']}"
+        )
+    if m["registration"] == "none":
+        return
+    if r["class"] == "smooth":
+        raise ValueError(
+            f"measurement.registration = {m['registration']} needs a rough road "
+            "(road.class smooth: nothing to register on)"
+        )
+    guard = m["registration_max_shift"]
+    road = max(r["approach"] - guard, 0.0) + max(r["exit"] - guard, 0.0)
+    if road - guard < MIN_OVERLAP:
+        raise ValueError(
+            f"measurement.registration needs at least {MIN_OVERLAP:g} m of road in "
+            "common off the span widened by measurement.registration_max_shift "
+            f"({guard:g} m) on both sides: lengthen road.approach "
+            f"(= {r['approach']:g} m) or road.exit, or lower the max shift"
         )
 
 
@@ -786,6 +831,12 @@ class PairResult:
         contacts (the axle-averaged BDPD), and ``outputs`` its indicators.
     contact_names : tuple of str
         ``axle<k>`` / ``group<k>-<l>`` (empty for the quarter car).
+    chainage : tuple or None
+        Drawn positioning errors ((e_baseline, e_monitoring) [m], (k_baseline,
+        k_monitoring) [-]) of the passes (truth; None without chainage errors).
+    registration : Registration or None
+        The monitoring pass's registration onto the baseline pass (None without
+        ``measurement.registration``).
     """
 
     x: np.ndarray
@@ -797,6 +848,8 @@ class PairResult:
     contact_bdpd: np.ndarray | None = None
     contact_bdpd_true: np.ndarray | None = None
     contact_names: tuple = ()
+    chainage: tuple | None = None
+    registration: Registration | None = None
 
 
 def _pair_seed(seed) -> np.random.SeedSequence:
@@ -922,7 +975,9 @@ def pair_by_passes(
     :func:`bdpd.vbi.simulate_pass` on the crossing's influence matrix): the path of
     the iterative solver, and the reference the batched kernel is tested against."""
     cache = ModelCache() if cache is None else cache
-    road_seed, noise_b, noise_m = _pair_seed(seed).spawn(3)
+    pair_seed = _pair_seed(seed)
+    road_seed, noise_b, noise_m = pair_seed.spawn(3)
+    chainage = chainage_errors(s, seed=pair_seed)  # a 4th child, only if drawn
     if carpet is None:
         carpet = scenario_carpet(s, seed=road_seed)
     vehicle, model = vehicles(s)
@@ -946,8 +1001,9 @@ def pair_by_passes(
         passes.append(m)
         positions.append(wheel_position(s, which))
         lost = lost or bool(m.forward.contact_lost.any())
+    reg = None
     if passes[0].profiles is None:
-        diff, true = _pass_bdpd(passes, grid)
+        diff, true, reg = _pass_bdpd(s, passes, grid, chainage=chainage)
         per_contact = per_true = None
         names = ()
     else:
@@ -966,15 +1022,45 @@ def pair_by_passes(
         contact_bdpd=per_contact,
         contact_bdpd_true=per_true,
         contact_names=names,
+        chainage=chainage,
+        registration=reg,
     )
 
 
-def _pass_bdpd(passes: list, grid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """BDPD and its truth of a quarter-car pair (baseline, monitoring) on ``grid``."""
+def _pass_bdpd(
+    s: Mapping, passes: list, grid: np.ndarray, *, chainage: tuple | None = None
+) -> tuple[np.ndarray, np.ndarray, Registration | None]:
+    """BDPD and its truth of a quarter-car pair (baseline, monitoring) on ``grid``,
+    and the monitoring pass's registration.
+
+    With positioning errors (:func:`chainage_errors`) each pass's AP is placed at its
+    declared positions ``e + (1 + k) x``; with ``measurement.registration`` the
+    monitoring pass is then registered onto the baseline pass
+    (:func:`register_monitoring`). The truth keeps the true positions.
+    """
     (b, m) = (p.forward for p in passes)
-    diff = bdpd(b.x, passes[0].ap, m.x, passes[1].ap, grid=grid)
+    aps = [(b.x, passes[0].ap), (m.x, passes[1].ap)]
+    reg = None
+    if chainage is not None:
+        aps = [
+            (e + (1.0 + k) * x, ap)
+            for (x, ap), e, k in zip(aps, *chainage, strict=True)
+        ]
+    if s["measurement"]["registration"] != "none":
+        reg = register_monitoring(s, aps[0], aps[1])
+        aps[1] = (reg.to_reference(aps[1][0]), aps[1][1])
+    try:
+        diff = bdpd(*aps[0], *aps[1], grid=grid)
+    except ValueError as err:
+        if chainage is None:
+            raise
+        raise ValueError(
+            f"{err} after the positioning errors (e = {chainage[0][0]:.3g}, "
+            f"{chainage[0][1]:.3g} m of measurement.chainage_error_sd): lengthen "
+            "road.approach or road.exit"
+        ) from None
     true = bdpd(b.x, b.bridge_displacement, m.x, m.bridge_displacement, grid=grid)
-    return diff, true
+    return diff, true, reg
 
 
 def contact_bdpd(
@@ -1013,8 +1099,15 @@ def contact_bdpd(
 
 def batchable(s: Mapping) -> bool:
     """Whether :func:`run_pairs` batches the passes of scenario ``s`` (the coupled
-    solver and a quarter car); other scenarios run :func:`run_pair`."""
-    return s["solver"]["method"] == "coupled"
+    solver, without positioning errors or registration; and a quarter car); other
+    scenarios run :func:`pair_by_passes`."""
+    m = s["measurement"]
+    return (
+        s["solver"]["method"] == "coupled"
+        and m["chainage_error_sd"] == 0
+        and m["chainage_scale_sd"] == 0
+        and m["registration"] == "none"
+    )
 
 
 def run_pairs(
@@ -1156,11 +1249,52 @@ def _pair_result(s: Mapping, model: QuarterCar, two: list) -> PairResult:
     )
 
 
+def chainage_errors(s: Mapping, *, seed: np.random.SeedSequence) -> tuple | None:
+    """Positioning errors of the pair's passes, or None when none are drawn.
+
+    ``((e_baseline, e_monitoring), (k_baseline, k_monitoring))``: offsets [m] ~
+    N(0, ``measurement.chainage_error_sd``) and scale errors [-] ~ N(0,
+    ``measurement.chainage_scale_sd``); declared position = e + (1 + k) x. Drawn from
+    the next child of the pair's ``seed`` (spawned after the road and noise streams,
+    which therefore keep their values), offsets and scales from its two children.
+    """
+    m = s["measurement"]
+    sd_e, sd_k = m["chainage_error_sd"], m["chainage_scale_sd"]
+    if sd_e == 0 and sd_k == 0:
+        return None
+    offsets, scales = seed.spawn(1)[0].spawn(2)
+    e = np.random.default_rng(offsets).normal(0.0, 1.0, 2) * sd_e
+    k = np.random.default_rng(scales).normal(0.0, 1.0, 2) * sd_k
+    return (float(e[0]), float(e[1])), (float(k[0]), float(k[1]))
+
+
+def register_monitoring(s: Mapping, baseline, monitoring) -> Registration:
+    """Registration of the monitoring pass ``(x, ap)`` onto the baseline pass, both at
+    their declared positions, by ``measurement.registration`` (``approach``: shift,
+    ``approach_scale``: shift and scale); an ambiguous one fails the pair."""
+    m = s["measurement"]
+    reg = register(
+        *baseline,
+        *monitoring,
+        span=bridge_length(s),
+        max_shift=m["registration_max_shift"],
+        scale=m["registration"] == "approach_scale",
+    )
+    if reg.flagged:
+        raise ValueError(
+            f"measurement.registration = {m['registration']}: the monitoring pass's "
+            f"registration is ambiguous: {reg.reason}"
+        )
+    return reg
+
+
 __all__ = [
     "DEFAULTS",
     "OUTPUTS",
     "ModelCache",
     "PairResult",
+    "chainage_errors",
+    "register_monitoring",
     "resolve",
     "resolve_changes",
     "pair_by_passes",

@@ -184,3 +184,18 @@ def test_study_level_over_vehicle_models_is_validated_up_front(tmp_path):
     levels = {"vehicle.file": [str(g), str(h)]}
     spec = parse_study("s", {"design": "cartesian", "levels": levels}, defaults)
     assert targets.vehicle_files(spec, defaults) == sorted([str(g), str(h)])
+
+
+@pytest.mark.parametrize(
+    "measurement",
+    [{"chainage_error_sd": 1.0}, {"registration": "approach"}],
+)
+def test_positioning_errors_are_refused_for_multi_axle_vehicles(measurement):
+    """Not implemented for several contacts: refused, never silently ignored."""
+    s = {
+        "vehicle": {"model": "half_car"},
+        "road": {"class": "A", "approach": 100.0},
+        "measurement": measurement,
+    }
+    with pytest.raises(ValueError, match="quarter car only"):
+        resolve(s)
