@@ -185,16 +185,26 @@ def modal_bridge(
             raise ValueError(
                 f"modes must be <= the number of free DOFs ({n}), got {modes}"
             )
-    subset = None if modes is None or modes == n else (0, modes - 1)
-    lam, phi = scipy.linalg.eigh(
-        fe.stiffness,
-        fe.mass,
-        subset_by_index=subset,
-        check_finite=False,
-        driver="gvd" if subset is None else "gvx",
-    )
-    if lam[0] <= 0:
+    # The flexibility form M phi = mu K phi, mu = 1 / omega^2: the low modes are its
+    # largest eigenvalues, which a dense solver gets to full relative precision; the
+    # stiffness form K phi = lam M phi gets its smallest ones only to ~cond(K) eps
+    # (~1e-8 relative for the 100-element beam, changing with the BLAS threads).
+    subset = None if modes is None or modes == n else (n - modes, n - 1)
+    try:
+        mu, psi = scipy.linalg.eigh(
+            fe.mass,
+            fe.stiffness,
+            subset_by_index=subset,
+            check_finite=False,
+            driver="gvd" if subset is None else "gvx",
+        )
+    except np.linalg.LinAlgError:
+        mu = np.zeros(1)
+    if mu[0] <= 0:
         raise ValueError("the bridge model has a rigid-body mode: check its supports")
+    mu, psi = mu[::-1], psi[:, ::-1]  # lowest frequency first
+    lam = 1.0 / mu
+    phi = psi / np.sqrt(mu)  # mass-normalised: phi' M phi = I (psi' K psi = I)
     omega = np.sqrt(lam)
     if rayleigh is not None:
         alpha, beta = (

@@ -7,9 +7,15 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
-import pytest
-import yaml
+# One BLAS thread per process, as the workflow's jobs run (workflow/rules/common.smk):
+# on 2 cores shared with the background workflow runs, threaded BLAS makes the small
+# eigenproblems 10-40x slower. Set before numpy loads; a value set by the user wins.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+import yaml  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 DATA = Path(__file__).parent / "data"
