@@ -1,23 +1,38 @@
-"""Damage detection under uncertainty: campaigns of passes and their damage indices.
+"""Damage detection under uncertainty: campaigns, blind detectors, localisation.
 
 The paper (§7.4) leaves open how damage can be detected when every pass takes its own
 transverse position; this module answers it statistically. A *campaign* observes the
 healthy (baseline) and the current (monitoring) state of the bridge with ``N`` passes
 each; every pass draws its own transverse position (Blab–Litzka), its own sensor noise,
 and the campaign uses one (possibly wrong) inversion truck. The apparent profiles of
-each state are averaged and a scalar **damage index** is computed from their BDPD:
+each state are averaged and their difference, the campaign's BDPD on the common grid
+(:func:`campaign_bdpd`), is scored by *detectors*:
 
-``bdpd_peak``
+``bdpd_peak`` (blind)
     max |BDPD| over the span [m].
-``matched``
-    the matched-filter amplitude ``sum(BDPD s) / sum(s^2)`` [-] of the BDPD on the
-    expected damage signature ``s`` (the noise-free BDPD of a reference crack on a
-    smooth road): 0 without damage, 1 for a crack like the reference; components of
-    the BDPD unlike the signature (road mismatch, noise) largely average out.
+``scan`` (blind)
+    a matched-filter scan over candidate damage positions: the BDPD's amplitude
+    ``a_k = <BDPD, t_k> / <t_k, t_k>`` on each template ``t_k`` of a bank
+    (:func:`template_bank`: the noise-free BDPD of a reference crack at ``x_k`` on the
+    *nominal* bridge, smooth road, nominal truck), standardised by its healthy mean and
+    standard deviation, ``z_k = (a_k - mu_k) / sigma_k``; the statistic is ``max_k z_k``
+    (a generalised-likelihood scan with unknown position; the look-elsewhere effect is
+    in the threshold, calibrated on the maximum). Its argmax is the estimated position,
+    and ``a_k`` through the nominal amplitude-vs-depth curve the estimated depth
+    (:func:`size_crack`).
+``mahalanobis`` (blind)
+    the squared Mahalanobis distance of the BDPD from the healthy-vs-healthy
+    distribution (Worden, Manson & Fieller 2000, outlier analysis), with a Ledoit–Wolf
+    shrunk correlation matrix (:func:`fit_healthy`): the BDPD has ~400 correlated
+    points and fewer healthy campaigns.
+``oracle_matched`` (ORACLE)
+    the matched-filter amplitude on the noise-free BDPD of a crack at the *true*
+    position on the *true* bridge: knowledge nobody has in the field, kept only as an
+    upper reference.
 
-Healthy-versus-healthy campaigns give the index's false-alarm distribution; the
-statistics of a detection study (alarm threshold, ROC, probability of detection,
-bootstrap CIs) are in :mod:`bdpd.study.analysis.detection`.
+The blind detectors use only the campaigns' BDPDs, the nominal models and healthy
+campaigns (:mod:`bdpd.study.analysis.detection` keeps the healthy sets used for
+fitting, for the threshold and for the false-alarm rate apart).
 
 Multi-pass averaging is exact and cheap on a beam: the whole chain (VBI, inversion) is
 affine in the road profile and linear in the noise, and a carpet track at ``y`` is the
@@ -26,7 +41,7 @@ interpolation of the passes along those grid lines (computed once and cached), a
 average of N apparent profiles is the inversion of the averaged accelerations.
 """
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -40,7 +55,15 @@ from bdpd.truck_errors import sample_multipliers
 from bdpd.vbi import Crossing, simulate_pass
 from bdpd.vehicle import PROPERTY_NAMES, QuarterCar
 
-INDICES = ("bdpd_peak", "matched")
+BLIND_DETECTORS = ("bdpd_peak", "scan", "mahalanobis")
+"""Detectors that see only the measured BDPDs, the nominal models and healthy data."""
+ORACLE_DETECTORS = ("oracle_matched",)
+"""Detectors that use the simulation's truth (reference only)."""
+DETECTORS = (*BLIND_DETECTORS, *ORACLE_DETECTORS)
+SIGMA_FLOOR = 1e-9
+"""Smallest standard deviation of a scan amplitude (in reference-crack units) and,
+times the largest template value, of a BDPD point [m]: healthy campaigns without any
+uncertainty are identical, and their spread would otherwise be 0."""
 
 
 # --------------------------------------------------------------------------- campaigns
@@ -107,15 +130,20 @@ class _GridLine:
         return {"kind": "carpet grid line"}
 
 
-def signature(
-    scenario: Mapping, *, depth: float, cache: ModelCache
+def nominal_bdpd(
+    scenario: Mapping, *, at: float, depth: float, cache: ModelCache
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Expected BDPD signature of a crack: noise-free, true model, smooth road, same track."""
+    """Noise-free BDPD [m] of a crack at ``at`` (fraction of the span) and ``depth``.
+
+    On the scenario's bridge, a smooth road, the exact truck, true initial conditions
+    and no wander: the signature of the crack (the BDPD a perfect measurement gives).
+    Returns the grid [m] and the BDPD on it.
+    """
     s = resolve(
         {
             **{k: dict(v) for k, v in scenario.items()},
             "road": {**scenario.get("road", {}), "class": "smooth"},
-            "damage": {**scenario.get("damage", {}), "depth": depth},
+            "damage": {**scenario.get("damage", {}), "depth": depth, "at": at},
             "measurement": {**scenario.get("measurement", {}), "snr_db": None},
             "inversion": {k: 1.0 for k in PROPERTY_NAMES}
             | {"initial_conditions": "true"},
@@ -124,6 +152,221 @@ def signature(
     )
     res = run_pair(s, seed=0, cache=cache, resolved=True)
     return res.x, res.bdpd_true
+
+
+@dataclass(frozen=True)
+class TemplateBank:
+    """Crack signatures at candidate positions and their variation with depth.
+
+    Attributes
+    ----------
+    positions : ndarray, shape (K,)
+        Candidate crack positions, fractions of the span.
+    templates : ndarray, shape (K, G)
+        BDPD [m] of a crack of ``depth`` at each position (:func:`nominal_bdpd`).
+    depth : float
+        Crack depth of the templates (fraction of H).
+    sizing_depths : ndarray, shape (D,)
+        Depths of the sizing curves, increasing from 0.
+    sizing_curves : ndarray, shape (K, D, G)
+        BDPD [m] of a crack at position k of each sizing depth (0 for depth 0): the
+        nominal model's BDPD-vs-depth curves (:func:`size_crack`).
+    """
+
+    positions: np.ndarray
+    templates: np.ndarray
+    depth: float
+    sizing_depths: np.ndarray
+    sizing_curves: np.ndarray
+
+
+def template_bank(
+    scenario: Mapping,
+    positions: Sequence[float],
+    *,
+    depth: float,
+    sizing_depths: Sequence[float] = (),
+    cache: ModelCache | None = None,
+) -> TemplateBank:
+    """Template bank of ``scenario``'s bridge at ``positions`` (fractions of the span).
+
+    Pass the *nominal* model for a blind detector. ``sizing_depths`` (increasing,
+    without 0) add the BDPD-vs-depth curves used by :func:`size_crack`.
+    """
+    cache = ModelCache(max_size=4) if cache is None else cache
+    positions = np.asarray(positions, dtype=float)
+    depths = np.asarray(sizing_depths, dtype=float)
+    curves = np.zeros((positions.size, depths.size + 1, GRID_POINTS))
+    templates = np.zeros((positions.size, GRID_POINTS))
+    for k, p in enumerate(positions):
+        for j, d in enumerate(depths, start=1):
+            curves[k, j] = nominal_bdpd(scenario, at=p, depth=d, cache=cache)[1]
+        hit = np.flatnonzero(depths == depth)
+        templates[k] = (
+            curves[k, hit[0] + 1]
+            if hit.size
+            else nominal_bdpd(scenario, at=p, depth=depth, cache=cache)[1]
+        )
+    return TemplateBank(
+        positions=positions,
+        templates=templates,
+        depth=float(depth),
+        sizing_depths=np.concatenate([[0.0], depths]),
+        sizing_curves=curves,
+    )
+
+
+@dataclass(frozen=True)
+class HealthyModel:
+    """What the blind detectors learn from healthy-vs-healthy campaigns.
+
+    Attributes
+    ----------
+    mean : ndarray (G,)
+        Mean healthy BDPD [m].
+    scale : ndarray (G,)
+        Per-point standard deviation [m] (floored at :data:`SIGMA_FLOOR` x the
+        largest template value).
+    precision : ndarray (G, G)
+        Inverse of the Ledoit–Wolf shrunk correlation matrix of the standardised BDPD.
+    shrinkage : float
+        Ledoit–Wolf shrinkage intensity towards the identity, in [0, 1].
+    filters : ndarray (K, G)
+        Whitened templates ``P u_k / (u_k^T P u_k)`` acting on the standardised
+        BDPD (``u_k`` = template / scale): the generalised least-squares amplitude.
+    amplitude_sd : ndarray (K,)
+        Standard deviation of that amplitude under the healthy model,
+        ``(u_k^T P u_k)^-1/2``.
+    sizing : ndarray (K, D)
+        Amplitude of each sizing curve of the bank on its own position's filter.
+    """
+
+    mean: np.ndarray
+    scale: np.ndarray
+    precision: np.ndarray
+    shrinkage: float
+    filters: np.ndarray
+    amplitude_sd: np.ndarray
+    sizing: np.ndarray
+
+
+def ledoit_wolf(x: np.ndarray) -> tuple[np.ndarray, float]:
+    """Ledoit–Wolf (2004) shrunk covariance of rows ``x`` (n, p), target ``m I``.
+
+    ``sigma = s m I + (1 - s) S`` with ``S`` the (biased) sample covariance,
+    ``m = tr S / p`` and the intensity ``s = min(b^2, d^2) / d^2`` of Ledoit & Wolf,
+    "A well-conditioned estimator for large-dimensional covariance matrices",
+    J. Multivariate Anal. 88 (2004), Lemma 3.2/3.3 (Frobenius norms divided by p).
+    Returns (covariance, intensity); the identity if the rows are all equal.
+    """
+    x = np.asarray(x, dtype=float)
+    n, p = x.shape
+    xc = x - x.mean(axis=0)
+    s = xc.T @ xc / n
+    m = np.trace(s) / p
+    d2 = np.sum((s - m * np.eye(p)) ** 2) / p
+    if d2 <= 0:
+        return (m if m > 0 else 1.0) * np.eye(p), 1.0
+    b2_bar = (np.sum(np.sum(xc * xc, axis=1) ** 2) - n * np.sum(s * s)) / (n * n * p)
+    shrink = float(min(max(b2_bar, 0.0), d2) / d2)
+    return shrink * m * np.eye(p) + (1 - shrink) * s, shrink
+
+
+def fit_healthy(curves: np.ndarray, bank: TemplateBank) -> HealthyModel:
+    """Fit the blind detectors on healthy-vs-healthy BDPDs ``curves`` (n, G)."""
+    x = np.asarray(curves, dtype=float)
+    if x.ndim != 2 or x.shape[0] < 2:
+        raise ValueError("fitting the detectors needs at least 2 healthy campaigns")
+    floor = SIGMA_FLOOR * float(np.max(np.abs(bank.templates)))
+    mean = x.mean(axis=0)
+    scale = np.maximum(x.std(axis=0), floor)
+    cov, shrink = ledoit_wolf((x - mean) / scale)
+    precision = np.linalg.inv(cov)
+    u = bank.templates / scale
+    pu = u @ precision  # (K, G); precision is symmetric
+    q = np.einsum("kg,kg->k", pu, u)
+    filters = pu / q[:, None]
+    sizing = np.einsum("kdg,kg->kd", bank.sizing_curves / scale, filters)
+    return HealthyModel(
+        mean=mean,
+        scale=scale,
+        precision=precision,
+        shrinkage=shrink,
+        filters=filters,
+        amplitude_sd=1.0 / np.sqrt(q),
+        sizing=sizing,
+    )
+
+
+@dataclass(frozen=True)
+class ScanResult:
+    """Scan statistic and its estimates for campaigns (arrays of length n)."""
+
+    statistic: np.ndarray
+    position: np.ndarray
+    amplitude: np.ndarray
+    depth: np.ndarray
+
+
+def size_crack(
+    healthy: HealthyModel, bank: TemplateBank, k: np.ndarray, amplitude: np.ndarray
+) -> np.ndarray:
+    """Crack depth from amplitudes on filters ``k`` (the nominal depth curves).
+
+    Linear between the curves' depths, clipped to their range (0 to the deepest).
+    """
+    out = np.empty(len(k))
+    for i, (kk, a) in enumerate(zip(k, amplitude, strict=True)):
+        curve = np.maximum.accumulate(healthy.sizing[kk])  # monotonic for interp
+        out[i] = np.interp(a, curve, bank.sizing_depths)
+    return out
+
+
+def scan(curves: np.ndarray, bank: TemplateBank, healthy: HealthyModel) -> ScanResult:
+    """The scan detector, its estimated crack position (fraction of L) and depth.
+
+    For each candidate position the generalised least-squares amplitude of the
+    template in the healthy covariance, ``a_k = u_k^T P z / (u_k^T P u_k)`` with
+    ``z`` the standardised BDPD, and its signal-to-noise ratio ``a_k / sd_k``; the
+    statistic is the largest ratio (a crack softens the bridge: one-sided), its
+    position the estimate, its amplitude sized by :func:`size_crack`.
+    """
+    z = (np.asarray(curves) - healthy.mean) / healthy.scale
+    amp = z @ healthy.filters.T
+    snr = amp / healthy.amplitude_sd
+    k = np.argmax(snr, axis=1)
+    rows = np.arange(len(k))
+    a = amp[rows, k]
+    return ScanResult(
+        statistic=snr[rows, k],
+        position=bank.positions[k],
+        amplitude=a,
+        depth=size_crack(healthy, bank, k, a),
+    )
+
+
+def mahalanobis(curves: np.ndarray, healthy: HealthyModel) -> np.ndarray:
+    """Squared Mahalanobis distance [-] of BDPDs (n, G) from the healthy model."""
+    z = (np.asarray(curves) - healthy.mean) / healthy.scale
+    return np.einsum("ng,gh,nh->n", z, healthy.precision, z)
+
+
+def bdpd_peak(curves: np.ndarray) -> np.ndarray:
+    """max |BDPD| [m] of each campaign."""
+    return np.max(np.abs(np.asarray(curves)), axis=1)
+
+
+@dataclass(frozen=True)
+class Multiplier:
+    """Normal multiplier of a true bridge property relative to the nominal model.
+
+    ``per``: ``campaign`` (one draw for both states) or ``state`` (drawn anew for the
+    healthy and the current state: the environmental variation between visits).
+    """
+
+    mean: float = 1.0
+    sd: float = 0.0
+    per: str = "campaign"
 
 
 @dataclass(frozen=True)
@@ -140,24 +383,98 @@ class Uncertainty:
         the nominal track.
     coverage : float
         Central probability the offsets are drawn from (paper: 0.987).
+    bridge_stiffness, bridge_mass : Multiplier or None
+        The true bridge's EI and mass over the nominal model's (None: exact).
     """
 
     truck_sd: float = 0.1
     wander_sigma: float | None = 0.25
     coverage: float = DEFAULT_COVERAGE
+    bridge_stiffness: Multiplier | None = None
+    bridge_mass: Multiplier | None = None
 
 
-def campaign_index(
+BRIDGE_NODE_SPREAD = 2.0
+"""Interpolation nodes of an uncertain bridge multiplier: mean and mean +- this many
+sd (a quadratic in the multiplier through three forward models)."""
+
+
+def multiplier_nodes(m: Multiplier | None) -> tuple[float, ...]:
+    """Multipliers the forward model is computed at: 1 (exact), the mean (sd 0), or
+    the mean and mean +- :data:`BRIDGE_NODE_SPREAD` sd."""
+    if m is None:
+        return (1.0,)
+    if m.sd == 0:
+        return (m.mean,)
+    h = BRIDGE_NODE_SPREAD * m.sd
+    return (m.mean - h, m.mean, m.mean + h)
+
+
+def lagrange_weights(nodes: Sequence[float], value: float) -> np.ndarray:
+    """Weights of the Lagrange polynomial through ``nodes`` evaluated at ``value``."""
+    x = np.asarray(nodes, dtype=float)
+    w = np.ones(x.size)
+    for i in range(x.size):
+        for j in range(x.size):
+            if i != j:
+                w[i] *= (value - x[j]) / (x[i] - x[j])
+    return w
+
+
+def bridge_draws(uncertainty: Uncertainty, seed: np.random.SeedSequence) -> np.ndarray:
+    """True-bridge multipliers (state, [stiffness, mass]) of one campaign.
+
+    ``per: campaign`` gives both states the same draw; ``per: state`` draws the
+    current state anew (the healthy state keeps the first draw).
+    """
+    z = np.random.default_rng(seed).standard_normal((2, 2))  # (state, property)
+    out = np.ones((2, 2))
+    for j, m in enumerate((uncertainty.bridge_stiffness, uncertainty.bridge_mass)):
+        if m is None:
+            continue
+        zj = z[:, j] if m.per == "state" else np.full(2, z[0, j])
+        out[:, j] = m.mean + m.sd * zj
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class BridgeMixture:
+    """Passes over a bridge with uncertain stiffness and mass: the weighted sum of
+    forward models at interpolation nodes (:func:`lagrange_weights`), exact at the
+    nodes and quadratic in each multiplier between them."""
+
+    responses: tuple[TrackResponses, ...]
+    weights: np.ndarray
+
+    @property
+    def cross(self) -> Crossing:
+        return self.responses[0].cross
+
+    @property
+    def vehicle(self) -> QuarterCar:
+        return self.responses[0].vehicle
+
+    def at(self, y: float) -> tuple[np.ndarray, np.ndarray]:
+        """(accelerations (2, steps), initial state (4,)) of a pass at ``y``."""
+        if len(self.responses) == 1:
+            return self.responses[0].at(y)
+        acc, st = 0.0, 0.0
+        for r, w in zip(self.responses, self.weights, strict=True):
+            a, s0 = r.at(y)
+            acc, st = acc + w * a, st + w * s0
+        return acc, st
+
+
+def campaign_bdpd(
     s: Mapping,
     *,
-    healthy: TrackResponses,
-    current: TrackResponses,
+    healthy: "TrackResponses | BridgeMixture",
+    current: "TrackResponses | BridgeMixture",
     passes: int,
     uncertainty: Uncertainty,
-    signature_curve: np.ndarray,
     seed: np.random.SeedSequence,
-) -> dict[str, float]:
-    """Damage indices of one campaign of ``passes`` passes per state.
+) -> np.ndarray:
+    """BDPD [m] on the common grid of one campaign of ``passes`` passes per state.
 
     ``s`` is the resolved scenario (its ``measurement.snr_db``, ``road.track`` and
     inversion initial conditions are used); ``healthy`` and ``current`` give the
@@ -207,19 +524,30 @@ def campaign_index(
     cross = healthy.cross
     x = cross.x
     grid = np.linspace(0.0, cross.bridge.length, GRID_POINTS)
-    diff = np.interp(grid, x, aps[1]) - np.interp(grid, x, aps[0])
-    return {
-        "bdpd_peak": float(np.max(np.abs(diff))),
-        "matched": float(
-            np.dot(diff, signature_curve) / np.dot(signature_curve, signature_curve)
-        ),
-    }
+    return np.interp(grid, x, aps[1]) - np.interp(grid, x, aps[0])
 
 
 __all__ = [
-    "INDICES",
+    "BLIND_DETECTORS",
+    "BridgeMixture",
+    "bridge_draws",
+    "lagrange_weights",
+    "multiplier_nodes",
+    "DETECTORS",
+    "ORACLE_DETECTORS",
+    "HealthyModel",
+    "Multiplier",
+    "ScanResult",
+    "TemplateBank",
     "TrackResponses",
     "Uncertainty",
-    "campaign_index",
-    "signature",
+    "bdpd_peak",
+    "campaign_bdpd",
+    "fit_healthy",
+    "ledoit_wolf",
+    "mahalanobis",
+    "nominal_bdpd",
+    "scan",
+    "size_crack",
+    "template_bank",
 ]

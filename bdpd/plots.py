@@ -196,78 +196,126 @@ def draw_scatter(
     return [_save(fig, outputs["figure"])]
 
 
+def _detector_title(ds: xr.Dataset, name: str) -> str:
+    oracle = "oracle" in ds and int(ds.oracle.sel(detector=name)) == 1
+    return f"{name} (ORACLE: true crack and bridge)" if oracle else f"{name} (blind)"
+
+
 def draw_detection(
     ds: xr.Dataset, *, study=None, outputs: Mapping[str, str]
 ) -> list[str]:
-    """ROC curves, POD vs depth and POD vs passes of a detection study."""
+    """ROC curves, POD vs depth, POD vs passes of every detector; scan localisation."""
     sns.set_theme(style="whitegrid")
-    indices = list(ds["index"].values)
+    detectors = list(ds["detector"].values)
     depths = ds.depth.values
     passes = ds.passes.values
+    far_t = float(ds.attrs["false_alarm_target"])
     written = []
     fig, axes = plt.subplots(
-        len(indices),
+        len(detectors),
         len(passes),
-        figsize=(3.2 * len(passes), 3.0 * len(indices)),
+        figsize=(3.2 * len(passes), 3.0 * len(detectors)),
         squeeze=False,
     )
-    palette = sns.color_palette("rocket_r", len(depths))
-    for a, index in enumerate(indices):
+    palette = sns.color_palette("rocket_r", len(depths) + 1)[1:]
+    for a, name in enumerate(detectors):
         for b, n in enumerate(passes):
             ax = axes[a][b]
-            for c, d in enumerate(depths[1:], start=1):
+            for c, d in enumerate(depths):
                 ax.plot(
                     ds.far,
-                    ds.roc.sel(index=index, passes=n, depth=d),
+                    ds.roc.sel(detector=name, passes=n, depth=d),
                     color=palette[c],
                     label=f"{100 * d:.0f} %",
                 )
             ax.plot([0, 1], [0, 1], color="0.6", ls=":", lw=0.8)
-            ax.set_title(f"{index}, {n} pass(es)", fontsize="small")
+            ax.set_title(
+                f"{_detector_title(ds, name)}, {n} pass(es)", fontsize="x-small"
+            )
             ax.set_xlabel("false-alarm rate")
             ax.set_ylabel("POD")
     axes[0][-1].legend(title="crack depth", fontsize="x-small")
     written.append(_save(fig, outputs["roc"]))
 
     fig, axes = plt.subplots(
-        1, len(indices), figsize=(4.5 * len(indices), 3.6), squeeze=False
+        1, len(detectors), figsize=(4.5 * len(detectors), 3.6), squeeze=False
     )
     pal = sns.color_palette("viridis", len(passes))
-    for a, index in enumerate(indices):
+    for a, name in enumerate(detectors):
         ax = axes[0][a]
         for b, n in enumerate(passes):
-            d = ds.sel(index=index, passes=n)
-            ax.plot(100 * depths, d.pod, marker="o", color=pal[b], label=f"{n}")
+            d = ds.sel(detector=name, passes=n)
+            far = float(d.false_alarm_rate)
+            ax.plot(
+                100 * depths,
+                d.pod,
+                marker="o",
+                color=pal[b],
+                label=f"{n} (held-out FAR {far:.3f})",
+            )
             ax.fill_between(
                 100 * depths, d.pod_low, d.pod_high, color=pal[b], alpha=0.2
             )
         ax.axhline(float(ds.attrs["pod_target"]), color="k", ls="--", lw=0.8)
         ax.set_xlabel("crack depth [% of H]")
-        ax.set_ylabel(
-            f"POD at {100 * float(ds.attrs['false_alarm_target']):.0f} % false alarms"
-        )
-        ax.set_title(index)
+        ax.set_ylabel(f"POD at {100 * far_t:.0f} % false alarms")
+        ax.set_title(_detector_title(ds, name), fontsize="small")
         ax.set_ylim(0, 1.02)
-    axes[0][-1].legend(title="passes per state", fontsize="x-small")
+        ax.legend(title="passes per state", fontsize="xx-small")
     written.append(_save(fig, outputs["pod_depth"]))
 
     fig, axes = plt.subplots(
-        1, len(indices), figsize=(4.5 * len(indices), 3.6), squeeze=False
+        1, len(detectors), figsize=(4.5 * len(detectors), 3.6), squeeze=False
     )
-    for a, index in enumerate(indices):
+    for a, name in enumerate(detectors):
         ax = axes[0][a]
-        for c, dep in enumerate(depths[1:], start=1):
-            d = ds.sel(index=index, depth=dep)
+        for c, dep in enumerate(depths):
+            d = ds.sel(detector=name, depth=dep)
             ax.plot(
                 passes, d.pod, marker="o", color=palette[c], label=f"{100 * dep:.0f} %"
             )
             ax.fill_between(passes, d.pod_low, d.pod_high, color=palette[c], alpha=0.15)
         ax.axhline(float(ds.attrs["pod_target"]), color="k", ls="--", lw=0.8)
-        ax.set_xscale("log", base=2)
+        if passes.size > 1:
+            ax.set_xscale("log", base=2)
         ax.set_xlabel("passes per state")
         ax.set_ylabel("POD")
-        ax.set_title(index)
+        ax.set_title(_detector_title(ds, name), fontsize="small")
         ax.set_ylim(0, 1.02)
     axes[0][-1].legend(title="crack depth", fontsize="x-small")
     written.append(_save(fig, outputs["pod_passes"]))
+
+    fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.6), squeeze=False)
+    if "position_error" not in ds:
+        for ax in axes[0]:
+            ax.text(0.5, 0.5, "no scan detector in this study", ha="center")
+            ax.set_axis_off()
+    else:
+        for ax, var, label in (
+            (axes[0][0], "position_error", "|x_hat - x_c| / L"),
+            (axes[0][1], "depth_error", "depth_hat - depth [fraction of H]"),
+        ):
+            for c, dep in enumerate(depths):
+                e = ds[var].sel(depth=dep)
+                ax.plot(
+                    passes,
+                    e.isel(quantile=1),
+                    marker="o",
+                    color=palette[c],
+                    label=f"{100 * dep:.0f} %",
+                )
+                ax.fill_between(
+                    passes,
+                    e.isel(quantile=0),
+                    e.isel(quantile=2),
+                    color=palette[c],
+                    alpha=0.15,
+                )
+            if passes.size > 1:
+                ax.set_xscale("log", base=2)
+            ax.set_xlabel("passes per state")
+            ax.set_ylabel(f"{label}: median, 90 % band")
+            ax.set_title("scan (blind): localisation and sizing", fontsize="small")
+        axes[0][0].legend(title="crack depth", fontsize="x-small")
+    written.append(_save(fig, outputs["localisation"]))
     return written

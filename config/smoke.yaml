@@ -33,6 +33,7 @@ studies:
     pairs: 20
     passes: [1, 2]
     bootstrap: 20
+    scan: {positions: 19}
     chunk_size: 40
     measurement: {snr_db: 60.0}
   # Small versions of the paper-figure studies (config/config.yaml, "Paper figures"),

@@ -3,10 +3,13 @@
 import numpy as np
 import pytest
 
-from bdpd.detection import TrackResponses
+from bdpd.detection import TrackResponses, ledoit_wolf
 from bdpd.scenario import ModelCache, resolve, scenario_carpet
 from bdpd.study import design_table, evaluate_rows, validate_study
 from bdpd.study.analysis.detection import (
+    binomial_interval,
+    campaign_sets,
+    detection_dataset,
     detection_statistics,
     gaussian_roc_pod,
     min_detectable,
@@ -46,38 +49,89 @@ def test_threshold_and_false_alarm_rate():
     assert threshold(np.zeros(50)) == 0.0  # identical healthy values never alarm
 
 
-def test_statistics_use_the_healthy_campaigns_for_false_alarms():
-    """Labels matter: depth-0 campaigns set the threshold, others give POD."""
+def sets_of(depth, n):
+    """Roles of synthetic campaigns: depth 0 split into the three healthy sets."""
+    roles = np.full(depth.size, "pod", dtype=object)
+    healthy = np.flatnonzero(depth == 0)
+    roles[healthy] = np.array(["fit", "threshold", "false_alarm"])[
+        np.arange(healthy.size) * 3 // healthy.size
+    ]
+    return roles.astype(str)
+
+
+def test_statistics_keep_the_three_healthy_sets_apart():
+    """Threshold from the threshold set, false alarms from the held-out set, POD from
+    the damaged campaigns only."""
     rng = np.random.default_rng(2)
     n = 4000
-    depth = np.repeat([0.0, 0.2, 0.4], n)
+    depth = np.concatenate([np.zeros(3 * n), np.full(n, 0.2), np.full(n, 0.4)])
     values = np.concatenate(
         [
-            rng.standard_normal(n),
+            rng.standard_normal(3 * n),
             1.0 + rng.standard_normal(n),
             3.0 + rng.standard_normal(n),
         ]
     )
-    st = detection_statistics(
-        {"i": values}, depth, np.ones(3 * n, dtype=int), bootstrap=50, seed=3
-    )
+    sets = sets_of(depth, n)
+    ones = np.ones(depth.size, dtype=int)
+    st = detection_statistics({"i": values}, depth, ones, sets, bootstrap=50, seed=3)
     pod = st["pod"][0, 0]
-    assert pod[0] == pytest.approx(0.05, abs=0.01)
     # 3 standard errors: binomial POD (0.007) and the healthy quantile (0.011)
     np.testing.assert_allclose(
-        pod[1:], gaussian_roc_pod(0.05, np.array([1.0, 3.0])), atol=0.04
+        pod, gaussian_roc_pod(0.05, np.array([1.0, 3.0])), atol=0.04
     )
+    assert st["false_alarm"][0, 0] == pytest.approx(0.05, abs=0.012)
+    assert st["false_alarm_low"][0, 0] <= 0.05 <= st["false_alarm_high"][0, 0]
     assert np.all(st["pod_low"][0, 0] <= pod) and np.all(pod <= st["pod_high"][0, 0])
-    # swapping the labels of healthy and 40 % campaigns gives a very different answer
-    swapped = np.where(depth == 0.0, 0.4, np.where(depth == 0.4, 0.0, depth))
-    st2 = detection_statistics(
-        {"i": values}, swapped, np.ones(3 * n, dtype=int), bootstrap=10, seed=3
+    # a shifted held-out set is seen as such: it is not the threshold set
+    shifted = values.copy()
+    shifted[sets == "false_alarm"] += 1.0
+    st2 = detection_statistics({"i": shifted}, depth, ones, sets, bootstrap=10)
+    assert st2["false_alarm"][0, 0] == pytest.approx(
+        gaussian_roc_pod(0.05, 1.0), abs=0.03
     )
-    assert st2["pod"][0, 0, 1] < 0.01
+    np.testing.assert_array_equal(st2["pod"], st["pod"])
     with pytest.raises(ValueError, match="depth 0"):
         detection_statistics(
-            {"i": values}, depth + 0.1, np.ones(3 * n, dtype=int), bootstrap=10
+            {"i": values}, depth + 0.1, ones, np.full(depth.size, "pod"), bootstrap=10
         )
+
+
+def test_binomial_interval_is_clopper_pearson():
+    from scipy.stats import binomtest
+
+    lo, hi = binomial_interval(7, 200, level=0.9)
+    ref = binomtest(7, 200).proportion_ci(confidence_level=0.9, method="exact")
+    assert (lo, hi) == pytest.approx((ref.low, ref.high), rel=1e-9)
+    assert binomial_interval(0, 50)[0] == 0.0 and binomial_interval(50, 50)[1] == 1.0
+
+
+def test_ledoit_wolf_matches_the_published_estimator():
+    """Shrinkage of Ledoit & Wolf (2004) on data with a known answer: iid rows of a
+    diagonal covariance shrink towards it; a rank-1 signal keeps its direction."""
+    rng = np.random.default_rng(0)
+    p, n = 50, 40
+    x = rng.standard_normal((n, p))
+    cov, s = ledoit_wolf(x)
+    # the true covariance is I, the target: much shrinkage, the estimate close to I
+    assert s > 0.6
+    assert np.linalg.norm(cov - np.eye(p)) < np.linalg.norm(
+        np.cov(x.T, bias=True) - np.eye(p)
+    )
+    # identical rows: the identity (no information)
+    c0, s0 = ledoit_wolf(np.ones((5, 3)))
+    np.testing.assert_array_equal(c0, np.eye(3))
+    assert s0 == 1.0
+    # against the closed form on a 2-D example computed by hand
+    x2 = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 2.0], [0.0, -2.0]])
+    c2, s2 = ledoit_wolf(x2)
+    sample = x2.T @ x2 / 4  # diag(0.5, 2), mean 0
+    m = 1.25
+    d2 = ((0.5 - m) ** 2 + (2 - m) ** 2) / 2
+    b2 = (sum(np.sum(r**2) ** 2 for r in x2) - 4 * np.sum(sample**2)) / (16 * 2)
+    shrink = min(b2, d2) / d2
+    assert s2 == pytest.approx(shrink)
+    np.testing.assert_allclose(c2, shrink * m * np.eye(2) + (1 - shrink) * sample)
 
 
 def test_min_detectable_and_passes_needed():
@@ -94,55 +148,103 @@ def test_min_detectable_and_passes_needed():
 
 
 def run(study, defaults):
+    """Design, campaigns and detection statistics of a small study."""
     st = validate_study("det", study, defaults)
     d = design_table("det", st, seed=5)
-    return st, evaluate_rows(
+    samples = evaluate_rows(
         "det", st, defaults, d, range(d.sizes["sample"]), seed=5, log=lambda m: None
     )
+    samples.attrs["study"] = "det"
+    return samples, detection_dataset(samples, st, seed=5, defaults=defaults)
+
+
+FEW = {"low": 0.1, "high": 0.9, "positions": 9}  # coarse: a cheap template bank
 
 
 def test_no_uncertainty_detects_everything_without_false_alarms():
+    """No wander, no noise, the exact truck: every blind detector alarms on every
+    damaged campaign (depth >= 5 %) and never on a healthy one."""
     study = {
         "design": "detection",
         "depths": [0.0, 0.05, 0.3],
         "pairs": 4,
         "passes": [1, 3],
+        "scan": FEW,
+        "bootstrap": 10,
         "uncertainty": {"truck_sd": 0.0, "wander_sigma": None},
     }
-    st, ds = run(study, SMALL)
-    depth = ds["damage.depth"].values
-    for index in ("bdpd_peak", "matched"):
-        v = ds[index].values
-        assert np.all(v[depth == 0] == 0.0), index
-        assert np.all(v[depth > 0] > 0.0), index
-        stats = detection_statistics(
-            {index: v}, depth, ds["passes"].values, bootstrap=10
-        )
-        np.testing.assert_array_equal(stats["pod"][0][:, 1:], 1.0)
-        np.testing.assert_array_equal(stats["false_alarm"][0], 0.0)
+    samples, ds = run(study, SMALL)
+    healthy = samples["damage.depth"].values == 0
+    assert np.all(samples.bdpd.values[healthy] == 0.0)
+    assert list(ds.detector.values) == ["bdpd_peak", "scan", "mahalanobis"]
+    np.testing.assert_array_equal(ds.pod.values, 1.0)
+    np.testing.assert_array_equal(ds.false_alarm_rate.values, 0.0)
+    assert ds.oracle.values.tolist() == [0, 0, 0]
+    # noise-free campaigns on the nominal bridge: the scan finds the crack at 0.7 L
+    # exactly (a candidate position) and sizes it within the sizing grid's error
+    np.testing.assert_allclose(ds.position_error.values, 0.0, atol=1e-12)
+    assert np.max(np.abs(ds.depth_error.values)) < 0.01
 
 
-def test_pod_grows_with_depth_and_passes():
+def test_blind_scan_detects_and_localises_a_crack_it_was_not_told_about():
+    """True bridge 3 % softer than the nominal model the detectors use, crack at
+    0.3 L (not 0.7 L): the scan still detects (POD rises with depth) and localises
+    (the median position error shrinks with passes)."""
     study = {
         "design": "detection",
-        "depths": [0.0, 0.2, 0.5],
-        "pairs": 60,
+        "depths": [0.0, 0.1, 0.3],
+        "pairs": 20,
         "passes": [1, 16],
+        "damage_at": 0.3,
+        "detectors": ["scan", "oracle_matched"],
+        "scan": {"low": 0.1, "high": 0.9, "positions": 17},
+        "bootstrap": 20,
+        "uncertainty": {
+            "truck_sd": 0.1,
+            "wander_sigma": 0.25,
+            "bridge_stiffness": {"mean": 0.97, "sd": 0.0},
+        },
+    }
+    samples, ds = run(study, {**SMALL, "measurement": {"snr_db": 60.0}})
+    assert np.all(samples.crack_at.values == 0.3)
+    pod = ds.pod.sel(detector="scan").values  # (passes 1, 16; depth 10 %, 30 %)
+    err = 2 * np.sqrt(0.25 / 20)
+    assert pod[0, 1] > pod[0, 0] + err  # one pass: deeper cracks are found more often
+    assert pod[1, 0] > pod[0, 0] + err and pod[1, 1] == 1.0  # 16 passes: all of them
+    med = ds.position_error.sel(quantile=0.5).values  # (passes, depth)
+    assert med[1, 0] < med[0, 0] and med[1, 1] <= med[0, 1]
+    assert med[1, 1] <= 0.05
+    print("blind scan POD", pod, "median |x - x_c| / L", med)
+    print("oracle POD", ds.pod.sel(detector="oracle_matched").values)
+    assert ds.oracle.sel(detector="oracle_matched") == 1
+
+
+def test_held_out_false_alarm_rate_within_its_binomial_interval():
+    """Thresholds from one healthy set, false alarms counted on another: the achieved
+    rate lies in the 99.9 % binomial interval of the 5 % target."""
+    n = 150
+    study = {
+        "design": "detection",
+        "depths": [0.0, 0.3],
+        "pairs": 2,
+        "healthy_pairs": n,
+        "passes": [1],
+        "scan": FEW,
+        "bootstrap": 10,
         "uncertainty": {"truck_sd": 0.1, "wander_sigma": 0.25},
     }
-    st, ds = run(study, {**SMALL, "measurement": {"snr_db": 60.0}})
-    stats = detection_statistics(
-        {"matched": ds["matched"].values},
-        ds["damage.depth"].values,
-        ds["passes"].values,
-        bootstrap=100,
-        seed=1,
-    )
-    pod = stats["pod"][0]  # (passes, depth)
-    err = 2 * np.sqrt(0.25 / 60)  # two binomial standard errors at worst
-    assert pod[1, 2] >= pod[1, 1] - err and pod[0, 2] >= pod[0, 1] - err
-    assert pod[1, 2] > pod[0, 2] + err  # 16 passes beat one at 50 %
-    assert pod[1, 2] > 0.5
+    samples, ds = run(study, {**SMALL, "measurement": {"snr_db": 60.0}})
+    sets = campaign_sets(samples)
+    assert [int(np.sum(sets == k)) for k in ("fit", "threshold", "false_alarm")] == [
+        n,
+        n,
+        n,
+    ]
+    lo, hi = (binomtest_bounds := binomial_interval(round(0.05 * n), n, level=0.999))
+    for name in ds.detector.values:
+        far = float(ds.false_alarm_rate.sel(detector=name, passes=1))
+        assert lo <= far <= hi, (name, far, binomtest_bounds)
+    np.testing.assert_array_equal(ds.healthy_count.values, [[n, n, n]])
 
 
 def test_track_responses_interpolate_exactly():
@@ -160,17 +262,34 @@ def test_track_responses_interpolate_exactly():
         np.testing.assert_allclose(state, direct.initial_state, atol=1e-15)
 
 
-@pytest.mark.parametrize(
-    ("change", "match"),
-    [
-        ({"depths": [0.1, 0.2]}, "include 0"),
-        ({"depths": [0.0, 0.3, 0.2]}, "increasing"),
-        ({"passes": [0]}, "passes"),
-        ({"false_alarm_rate": 1.5}, "false_alarm_rate"),
-        ({"uncertainty": {"sigma": 1}}, "uncertainty"),
-        ({"outputs": ["bdpd_rms"]}, "outputs"),
-    ],
-)
+BAD_STUDIES = [
+    ({"depths": [0.1, 0.2]}, "include 0"),
+    ({"depths": [0.0, 0.3, 0.2]}, "increasing"),
+    ({"passes": [0]}, "passes"),
+    ({"false_alarm_rate": 1.5}, "false_alarm_rate"),
+    ({"uncertainty": {"sigma": 1}}, "uncertainty"),
+    ({"outputs": ["bdpd_rms"]}, "outputs"),
+    ({"detectors": ["matched"]}, r"det\.detectors: unknown matched"),
+    ({"detectors": []}, r"det\.detectors"),
+    ({"scan": {"low": 0.6, "high": 0.4}}, r"det\.scan: empty scan range"),
+    ({"scan": {"low": 0.0}}, r"det\.scan\.low"),
+    ({"roads": 0}, r"det\.roads"),
+    ({"uncertainty": {"truck_sd": -0.1}}, r"det\.uncertainty\.truck_sd"),
+    (
+        {"uncertainty": {"bridge_stiffness": {"sd": -0.01}}},
+        r"det\.uncertainty\.bridge_stiffness\.sd",
+    ),
+    (
+        {"uncertainty": {"bridge_mass": {"per": "day"}}},
+        r"det\.uncertainty\.bridge_mass\.per",
+    ),
+    ({"damage_at": {"low": 0.8, "high": 0.2}}, r"det\.damage_at"),
+    ({"damage_at": 1.2}, r"det\.damage_at"),
+    ({"healthy_pairs": 1}, r"det\.healthy_pairs"),
+]
+
+
+@pytest.mark.parametrize(("change", "match"), BAD_STUDIES)
 def test_bad_detection_study(change, match):
     from bdpd.study import StudyError
 

@@ -138,7 +138,14 @@ def test_chunks_cover_every_row_once():
     [
         (
             {"design": "detection", "depths": [0.0, 0.2], "pairs": 2},
-            ["samples.nc", "detection.nc", "roc", "pod_depth", "pod_passes"],
+            [
+                "samples.nc",
+                "detection.nc",
+                "roc",
+                "pod_depth",
+                "pod_passes",
+                "localisation",
+            ],
         ),
         (
             {"design": "sobol", "n_base": 8, "factors": DEPTH},

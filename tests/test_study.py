@@ -281,7 +281,7 @@ def test_failed_rows_are_recorded_alike_for_pairs_and_campaigns(tmp_path):
         study, samples = run_study(spec["design"], spec, SMALL)
         failed = samples.failed.values == 1
         assert failed.any(), spec["design"]
-        for o in study["outputs"]:
+        for o in study.get("outputs", ["bdpd_peak", "crack_at"]):
             assert np.array_equal(np.isnan(samples[o].values), failed), o
         errors = samples.error.values
         assert all(("carpet" in e) == f for e, f in zip(errors, failed, strict=True))

@@ -58,14 +58,18 @@ def test_run_builds_every_output(workflow_run):
     with xr.open_dataset(
         workflow_run / "results" / "smoke_detection" / "detection.nc"
     ) as ds:
-        assert ds.pod.dims == ("index", "passes", "depth")
+        assert ds.pod.dims == ("detector", "passes", "depth")
         assert {
             "roc",
             "threshold",
             "false_alarm_rate",
+            "false_alarm_rate_low",
             "min_detectable_depth",
             "pod_low",
+            "position_error",
+            "depth_error",
         } <= set(ds.data_vars)
+        assert ds.threshold.dims == ("detector", "passes")
     log = (workflow_run / "logs" / "smoke_sobol" / "evaluate_0000.log").read_text()
     assert "8/8 rows done" in log and "rows/s" in log
 

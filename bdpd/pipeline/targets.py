@@ -88,6 +88,7 @@ PLOTS = {
             Figure("roc", "roc", "ROC"),
             Figure("pod_depth", "pod_depth", "POD vs depth"),
             Figure("pod_passes", "pod_passes", "POD vs passes"),
+            Figure("localisation", "localisation", "scan localisation"),
         ),
     ),
 }

@@ -21,6 +21,8 @@ from bdpd.study.cf import cf
 from bdpd.study.parse import as_study
 from bdpd.study.seeds import Stream, salib_seed, stream_seed
 from bdpd.study.spec import (
+    CAMPAIGN_SETS,
+    DAMAGE_AT_STEP,
     CartesianStudy,
     DetectionStudy,
     Distribution,
@@ -94,18 +96,61 @@ def design_values(
     """Column values of the design (per factor path) and the unit sample (or None)."""
     study = as_study(study, name=name)
     names = study.factor_names()
-    if isinstance(study, DetectionStudy | CartesianStudy):
-        if isinstance(study, DetectionStudy):
-            combos = list(product(study.depths, study.passes, range(study.pairs)))
-        else:
-            combos = [
-                c
-                for c in product(*study.levels.values())
-                for _ in range(study.replicates)
-            ]
+    if isinstance(study, DetectionStudy):
+        return detection_columns(name, study, seed=seed), None
+    if isinstance(study, CartesianStudy):
+        combos = [
+            c for c in product(*study.levels.values()) for _ in range(study.replicates)
+        ]
         return {p: [c[i] for c in combos] for i, p in enumerate(names)}, None
     u = unit_sample(name, study, seed=seed)
     return {p: inverse_cdf(study.factors[p], u[:, i]) for i, p in enumerate(names)}, u
+
+
+def detection_columns(
+    name: str, study: DetectionStudy, *, seed: int
+) -> dict[str, list]:
+    """Columns of a detection design (:data:`~bdpd.study.spec.DETECTION_FACTORS`).
+
+    Rows run over depths, then passes, then campaigns: at depth 0 the three healthy
+    sets one after the other, ``healthy_pairs`` each. ``set`` is the campaign's role
+    as its index in :data:`~bdpd.study.spec.CAMPAIGN_SETS`. Campaign ``i`` of a (depth,
+    passes) cell is on road ``i % roads``; a ``damage_at`` range is drawn per
+    campaign (design stream) from its grid of :data:`~bdpd.study.spec.DAMAGE_AT_STEP`.
+    """
+    cols: dict[str, list] = {p: [] for p in study.factor_names()}
+    for depth, n in product(study.depths, study.passes):
+        m = study.campaigns(depth)
+        h = study.healthy_per_set
+        for i in range(m):
+            cols["damage.depth"].append(depth)
+            cols["passes"].append(n)
+            cols["pair"].append(i)
+            cols["set"].append(i // h if depth == 0 else CAMPAIGN_SETS.index("pod"))
+            cols["road"].append(i % study.roads)
+    if study.damage_at is not None:
+        cols["damage.at"] = list(
+            damage_positions(name, study, len(cols["pair"]), seed=seed)
+        )
+    return cols
+
+
+def damage_positions(
+    name: str, study: DetectionStudy, rows: int, *, seed: int
+) -> np.ndarray:
+    """Crack position (fraction of the span) of each campaign with ``damage_at``."""
+    at = study.damage_at
+    if not isinstance(at, tuple):
+        return np.full(rows, float(at))
+    grid = damage_grid(at)
+    rng = np.random.default_rng(stream_seed(seed, name, Stream.DESIGN))
+    return grid[rng.integers(0, grid.size, rows)]
+
+
+def damage_grid(at: tuple[float, float]) -> np.ndarray:
+    """Crack positions a ``damage_at`` range ``(low, high)`` is drawn from."""
+    n = max(2, round((at[1] - at[0]) / DAMAGE_AT_STEP) + 1)
+    return np.round(np.linspace(at[0], at[1], n), 12)
 
 
 def design_table(name: str, study: StudyLike, *, seed: int) -> xr.Dataset:
@@ -123,7 +168,14 @@ def design_table(name: str, study: StudyLike, *, seed: int) -> xr.Dataset:
         arr = np.asarray(v)
         if arr.dtype.kind in "OU":
             arr = arr.astype(str)
-        data[p] = ("sample", arr, cf(f"design value of {p}"))
+        attrs = cf(f"design value of {p}")
+        if isinstance(spec, DetectionStudy) and p == "set":
+            attrs = cf(
+                "campaign role",
+                flag_values=", ".join(str(i) for i in range(len(CAMPAIGN_SETS))),
+                flag_meanings=" ".join(CAMPAIGN_SETS),
+            )
+        data[p] = ("sample", arr, attrs)
     coords = {"sample": np.arange(n)}
     if u is not None:
         data["unit"] = (

@@ -306,49 +306,102 @@ def campaign_evaluator(
     design: xr.Dataset,
     *,
     seed: int,
-) -> Callable[[int], dict[str, float]]:
-    """``row -> damage indices`` of one campaign (:func:`bdpd.detection.campaign_index`).
+) -> Callable[[int], dict[str, Any]]:
+    """``row -> campaign BDPD`` of one campaign (:func:`bdpd.detection.campaign_bdpd`).
 
-    The forward passes of each crack depth along the carpet's grid lines are computed
-    once per job and reused by every campaign (:class:`bdpd.detection.TrackResponses`).
+    The forward passes of each crack depth, position and road along the carpet's grid
+    lines are computed once per job and reused by every campaign
+    (:class:`bdpd.detection.TrackResponses`). Road ``k`` of ``roads`` is drawn from
+    the study's road stream (road 0: the stream itself, as with one road).
     """
-    from bdpd.detection import TrackResponses, campaign_index, signature
+    from bdpd.detection import (
+        BridgeMixture,
+        TrackResponses,
+        bdpd_peak,
+        bridge_draws,
+        campaign_bdpd,
+        lagrange_weights,
+        multiplier_nodes,
+    )
+    from bdpd.study.seeds import child_seed
     from bdpd.vehicle import PROPERTY_NAMES, QuarterCar
 
     base = resolve(study_scenario(defaults, study))
     if base["bridge"]["model"] != "beam":
         raise StudyError(f"studies.{name}: detection designs run on beam bridges")
     cache = ModelCache(max_size=len(study.depths) + 2)
-    carpet = _scenario_carpet(base, seed=stream_seed(seed, name, Stream.ROAD))
+    road_stream = stream_seed(seed, name, Stream.ROAD)
+    carpets = [
+        _scenario_carpet(
+            base, seed=road_stream if k == 0 else child_seed(road_stream, k)
+        )
+        for k in range(study.roads)
+    ]
     vehicle = QuarterCar(**{k: base["vehicle"][k] for k in PROPERTY_NAMES})
-    _, sig = signature(base, depth=study.signature_depth, cache=cache)
-    responses: dict[float, TrackResponses] = {}
+    unc = study.uncertainty
+    nodes = (multiplier_nodes(unc.bridge_stiffness), multiplier_nodes(unc.bridge_mass))
+    responses: dict[tuple, TrackResponses] = {}
 
-    def track_responses(depth: float) -> TrackResponses:
-        if depth not in responses:
+    def track_responses(
+        depth: float, at: float, road: int, stiffness: float, mass: float
+    ) -> TrackResponses:
+        key = (depth, at if depth > 0 else None, road, stiffness, mass)
+        if key not in responses:
             s = {k: dict(v) for k, v in base.items()}
             s["damage"]["depth"] = depth
+            s["damage"]["at"] = at
+            s["bridge"]["youngs_modulus"] *= stiffness  # the true bridge
+            s["bridge"]["density"] *= mass
             cross = cache.crossing(s, damaged=depth > 0, track=None)
-            responses[depth] = TrackResponses(
-                cross, vehicle, carpet, base["solver"]["method"], base["solver"]["tol"]
+            responses[key] = TrackResponses(
+                cross,
+                vehicle,
+                carpets[road],
+                base["solver"]["method"],
+                base["solver"]["tol"],
             )
-        return responses[depth]
+        return responses[key]
+
+    def state(depth: float, at: float, road: int, mult: np.ndarray) -> BridgeMixture:
+        w_e = lagrange_weights(nodes[0], mult[0])
+        w_m = lagrange_weights(nodes[1], mult[1])
+        return BridgeMixture(
+            tuple(
+                track_responses(depth, at, road, e, m)
+                for e in nodes[0]
+                for m in nodes[1]
+            ),
+            np.outer(w_e, w_m).ravel(),
+        )
 
     depth_col = design["damage.depth"].values
     passes_col = design["passes"].values
+    road_col = design["road"].values
+    at_col = (
+        design["damage.at"].values
+        if "damage.at" in design
+        else np.full(depth_col.size, float(base["damage"]["at"]))
+    )
 
-    def evaluate(row: int) -> dict[str, float]:
-        depth = float(depth_col[row])
-        idx = campaign_index(
+    def evaluate(row: int) -> dict[str, Any]:
+        depth, at, road = float(depth_col[row]), float(at_col[row]), int(road_col[row])
+        row_seed = pair_seed(seed, name, row, "per_sample")
+        mult = bridge_draws(unc, child_seed(row_seed, 3))  # after the 3 campaign draws
+        curve = campaign_bdpd(
             base,
-            healthy=track_responses(0.0),
-            current=track_responses(depth),
+            healthy=state(0.0, at, road, mult[0]),
+            current=state(depth, at, road, mult[1]),
             passes=int(passes_col[row]),
-            uncertainty=study.uncertainty,
-            signature_curve=sig,
-            seed=pair_seed(seed, name, row, "per_sample"),
+            uncertainty=unc,
+            seed=row_seed,
         )
-        return {o: idx[o] for o in study.outputs}
+        return {
+            "bdpd": curve,
+            "bdpd_peak": float(bdpd_peak(curve[None])[0]),
+            "crack_at": at,
+            "bridge_stiffness": mult[:, 0],
+            "bridge_mass": mult[:, 1],
+        }
 
     return evaluate
 
@@ -369,10 +422,7 @@ def evaluate_detection_rows(
     Failed campaigns are recorded like failed pairs (NaN, ``failed``, ``error``).
     """
     spec = as_study(study, name=name)
-    columns = {
-        o: Column(cf(f"damage index {o}", output_units(o), allow_missing=True))
-        for o in spec.outputs
-    }
+    columns = detection_columns()
     result = run_rows(
         rows,
         campaign_evaluator(name, spec, defaults, design, seed=seed),
@@ -381,4 +431,59 @@ def evaluate_detection_rows(
         log=log,
         every=every,
     )
-    return rows_dataset(name, spec, design, rows, result, columns)
+    x = (
+        "x",
+        np.linspace(0.0, 1.0, GRID_POINTS),
+        cf("position along the span, x / L", "1"),
+    )
+    return rows_dataset(
+        name,
+        spec,
+        design,
+        rows,
+        result,
+        columns,
+        coords={"x": x, "state": ["healthy", "current"]},
+    )
+
+
+def detection_columns() -> dict[str, Column]:
+    """Per-campaign variables of a detection chunk: the BDPD and the truth."""
+    return {
+        "bdpd": Column(
+            cf(
+                "campaign BDPD (mean monitoring - mean baseline AP)",
+                "m",
+                allow_missing=True,
+            ),
+            dims=("x",),
+            shape=(GRID_POINTS,),
+        ),
+        "bdpd_peak": Column(cf("max |BDPD| of the campaign", "m", allow_missing=True)),
+        "bridge_stiffness": Column(
+            cf(
+                "TRUE bridge EI over the nominal model's per state (truth)",
+                "1",
+                allow_missing=True,
+            ),
+            dims=("state",),
+            shape=(2,),
+        ),
+        "bridge_mass": Column(
+            cf(
+                "TRUE bridge mass over the nominal model's per state (truth)",
+                "1",
+                allow_missing=True,
+            ),
+            dims=("state",),
+            shape=(2,),
+        ),
+        "crack_at": Column(
+            cf(
+                "TRUE crack position, fraction of the span (truth, not seen by the "
+                "blind detectors)",
+                "1",
+                allow_missing=True,
+            )
+        ),
+    }

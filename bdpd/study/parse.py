@@ -11,20 +11,23 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from bdpd.detection import INDICES, Uncertainty
+from bdpd.detection import BLIND_DETECTORS, DETECTORS, Multiplier, Uncertainty
 from bdpd.scenario import DEFAULTS, OUTPUTS, resolve
 from bdpd.study.spec import (
     DESIGNS,
     DISTRIBUTIONS,
     ISHIGAMI_FACTORS,
     MODELS,
+    MULTIPLIER_KEYS,
     OPTIONAL_PARAMETERS,
+    SCAN_KEYS,
     STUDY_KEYS,
     UNCERTAINTY_KEYS,
     CartesianStudy,
     DetectionStudy,
     Distribution,
     MonteCarloStudy,
+    ScanSpec,
     SobolStudy,
     Study,
     StudyError,
@@ -254,27 +257,110 @@ def _parse_detection(where: str, study: Mapping, common: dict) -> DetectionStudy
         if not _is_number(v) or not 0 < v < 1:
             raise StudyError(f"{where}.{key} must be in (0, 1), got {v!r}")
         rates[key] = float(v)
-    outputs = study.get("outputs", list(INDICES))
-    bad = [o for o in outputs if o not in INDICES]
-    if bad or not outputs:
+    detectors = study.get("detectors", list(BLIND_DETECTORS))
+    if not _is_list(detectors) or not detectors:
         raise StudyError(
-            f"{where}.outputs: allowed {', '.join(INDICES)}, got {outputs!r}"
+            f"{where}.detectors must be a non-empty list of {', '.join(DETECTORS)}"
+        )
+    bad = [d for d in detectors if d not in DETECTORS]
+    if bad or len(set(detectors)) != len(detectors):
+        what = ", ".join(map(str, bad)) or "a repeated detector"
+        raise StudyError(
+            f"{where}.detectors: unknown {what}; allowed: {', '.join(DETECTORS)}"
+        )
+    pairs = _whole(where, "pairs", study.get("pairs", DetectionStudy.pairs))
+    healthy = _whole(where, "healthy_pairs", study.get("healthy_pairs", pairs))
+    if healthy < 2:
+        raise StudyError(
+            f"{where}.healthy_pairs must be >= 2 (the detectors are fitted on a "
+            f"healthy set), got {healthy!r}"
         )
     return DetectionStudy(
         **common,
         depths=tuple(float(d) for d in depths),
-        pairs=_whole(where, "pairs", study.get("pairs", DetectionStudy.pairs)),
+        pairs=pairs,
+        healthy_pairs=healthy,
         passes=tuple(_whole(where, "passes", n) for n in passes),
         bootstrap=_whole(where, "bootstrap", study.get("bootstrap", 200)),
         uncertainty=_parse_uncertainty(where, study.get("uncertainty") or {}),
-        outputs=tuple(outputs),
+        outputs=tuple(detectors),
         realisations="per_sample",
+        scan=_parse_scan(where, study.get("scan") or {}),
+        damage_at=_parse_damage_at(where, study.get("damage_at")),
+        roads=_whole(where, "roads", study.get("roads", 1)),
         **rates,
     )
 
 
+def _parse_scan(where: str, scan: Mapping) -> ScanSpec:
+    where = f"{where}.scan"
+    if not isinstance(scan, Mapping):
+        raise StudyError(f"{where} must be {{low, high, positions}}, got {scan!r}")
+    unknown = set(scan) - set(SCAN_KEYS)
+    if unknown:
+        raise StudyError(
+            f"{where}: unknown key(s) {', '.join(sorted(unknown))}; "
+            f"allowed: {', '.join(SCAN_KEYS)}"
+        )
+    d = ScanSpec()
+    low, high = scan.get("low", d.low), scan.get("high", d.high)
+    for key, v in (("low", low), ("high", high)):
+        if not _is_number(v) or not 0 < v < 1:
+            raise StudyError(
+                f"{where}.{key} must be a fraction of the span in (0, 1), got {v!r}"
+            )
+    n = _whole(where, "positions", scan.get("positions", d.positions))
+    if not low < high and not (n == 1 and low == high):
+        raise StudyError(
+            f"{where}: empty scan range, low ({low!r}) must be < high ({high!r})"
+        )
+    return ScanSpec(low=float(low), high=float(high), positions=n)
+
+
+def _parse_damage_at(where: str, value: Any) -> float | tuple[float, float] | None:
+    where = f"{where}.damage_at"
+    if value is None:
+        return None
+    if _is_number(value):
+        if not 0 < value < 1:
+            raise StudyError(f"{where} must be in (0, 1), got {value!r}")
+        return float(value)
+    if not isinstance(value, Mapping) or set(value) != {"low", "high"}:
+        raise StudyError(
+            f"{where} must be a fraction of the span or {{low, high}}, got {value!r}"
+        )
+    low, high = value["low"], value["high"]
+    if not all(_is_number(v) and 0 < v < 1 for v in (low, high)) or not low < high:
+        raise StudyError(f"{where}: need 0 < low < high < 1, got {dict(value)!r}")
+    return (float(low), float(high))
+
+
+def _parse_multiplier(where: str, value: Any) -> Multiplier | None:
+    if value is None:
+        return None
+    if not isinstance(value, Mapping):
+        raise StudyError(f"{where} must be {{mean, sd, per}}, got {value!r}")
+    unknown = set(value) - set(MULTIPLIER_KEYS)
+    if unknown:
+        raise StudyError(
+            f"{where}: unknown key(s) {', '.join(sorted(unknown))}; "
+            f"allowed: {', '.join(MULTIPLIER_KEYS)}"
+        )
+    mean, sd = value.get("mean", 1.0), value.get("sd", 0.0)
+    if not _is_number(mean) or not 0.5 <= mean <= 1.5:
+        raise StudyError(f"{where}.mean must be in [0.5, 1.5], got {mean!r}")
+    if not _is_number(sd) or not 0 <= sd <= 0.2:
+        raise StudyError(f"{where}.sd must be in [0, 0.2] (sigma >= 0), got {sd!r}")
+    per = value.get("per", "campaign")
+    if per not in ("campaign", "state"):
+        raise StudyError(f"{where}.per must be campaign or state, got {per!r}")
+    return Multiplier(mean=float(mean), sd=float(sd), per=per)
+
+
 def _parse_uncertainty(where: str, unc: Mapping) -> Uncertainty:
     where = f"{where}.uncertainty"
+    if not isinstance(unc, Mapping):
+        raise StudyError(f"{where} must be a mapping, got {unc!r}")
     unknown = set(unc) - set(UNCERTAINTY_KEYS)
     if unknown:
         raise StudyError(
@@ -292,7 +378,13 @@ def _parse_uncertainty(where: str, unc: Mapping) -> Uncertainty:
     if not isinstance(coverage, int | float) or not 0 < coverage < 1:
         raise StudyError(f"{where}.coverage must be in (0, 1), got {coverage!r}")
     return Uncertainty(
-        truck_sd=float(truck_sd), wander_sigma=wander, coverage=float(coverage)
+        truck_sd=float(truck_sd),
+        wander_sigma=wander,
+        coverage=float(coverage),
+        bridge_stiffness=_parse_multiplier(
+            f"{where}.bridge_stiffness", unc.get("bridge_stiffness")
+        ),
+        bridge_mass=_parse_multiplier(f"{where}.bridge_mass", unc.get("bridge_mass")),
     )
 
 

@@ -37,12 +37,12 @@ from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any, ClassVar
 
-from bdpd.detection import Uncertainty
+from bdpd.detection import BLIND_DETECTORS, Uncertainty
 
 DESIGNS = ("cartesian", "monte_carlo", "sobol", "detection")
 _COMMON_KEYS = {"design", "outputs", "model", "chunk_size"}
 STUDY_KEYS = {
-    "detection": _COMMON_KEYS
+    "detection": (_COMMON_KEYS - {"outputs"})
     | {
         "depths",
         "pairs",
@@ -53,6 +53,11 @@ STUDY_KEYS = {
         "uncertainty",
         "signature_depth",
         "realisations",
+        "detectors",
+        "scan",
+        "healthy_pairs",
+        "damage_at",
+        "roads",
     },
     "cartesian": _COMMON_KEYS | {"levels", "replicates", "realisations"},
     "monte_carlo": _COMMON_KEYS | {"samples", "factors", "realisations"},
@@ -193,6 +198,41 @@ STUDY_SCHEMA: dict[str, Any] = {
             "exclusiveMinimum": 0,
             "exclusiveMaximum": 1,
         },
+        "detectors": {
+            "description": "detection: detectors scored, of bdpd_peak, scan, "
+            "mahalanobis (blind) and oracle_matched (an oracle: true crack "
+            "position and bridge); default the blind ones.",
+            "type": "array",
+            "minItems": 1,
+            "items": {"type": "string"},
+        },
+        "healthy_pairs": {
+            "description": "detection: campaigns of each of the three healthy "
+            "sets (fit, threshold, false alarms) per passes; default pairs.",
+            "type": "integer",
+        },
+        "scan": {
+            "description": "detection: candidate crack positions of the scan "
+            "detector, {low: 0.05, high: 0.95, positions: 31} (fractions of the "
+            "span).",
+            "type": "object",
+            "additionalProperties": False,
+            "properties": {
+                "low": {"type": "number"},
+                "high": {"type": "number"},
+                "positions": {"type": "integer"},
+            },
+        },
+        "damage_at": {
+            "description": "detection: crack position (fraction of the span; "
+            "overrides damage.at) or {low, high} drawn per campaign.",
+            "type": ["number", "object", "null"],
+        },
+        "roads": {
+            "description": "detection: independent road carpets the campaigns "
+            "are spread over (default 1).",
+            "type": "integer",
+        },
         "uncertainty": {
             "description": "detection: random draws per campaign.",
             "type": "object",
@@ -229,6 +269,30 @@ STUDY_SCHEMA: dict[str, Any] = {
                     "type": ["number", "null"],
                     "exclusiveMinimum": 0,
                 },
+                "bridge_stiffness": {
+                    "description": "true bridge property over the nominal "
+                    "model's: normal multiplier {mean, sd, per: campaign | state} "
+                    "(default: exact).",
+                    "type": ["object", "null"],
+                    "additionalProperties": False,
+                    "properties": {
+                        "mean": {"type": "number"},
+                        "sd": {"type": "number"},
+                        "per": {"enum": ["campaign", "state"]},
+                    },
+                },
+                "bridge_mass": {
+                    "description": "true bridge property over the nominal "
+                    "model's: normal multiplier {mean, sd, per: campaign | state} "
+                    "(default: exact).",
+                    "type": ["object", "null"],
+                    "additionalProperties": False,
+                    "properties": {
+                        "mean": {"type": "number"},
+                        "sd": {"type": "number"},
+                        "per": {"enum": ["campaign", "state"]},
+                    },
+                },
                 "coverage": {
                     "description": "central "
                     "probability "
@@ -248,9 +312,26 @@ STUDY_SCHEMA: dict[str, Any] = {
 checks are :func:`bdpd.study.validate_study`'s."""
 
 ISHIGAMI_FACTORS = ("x1", "x2", "x3")
-DETECTION_FACTORS = ("damage.depth", "passes", "pair")
-"""Columns of a detection design: crack depth, passes per state, campaign number."""
-UNCERTAINTY_KEYS = ("truck_sd", "wander_sigma", "coverage")
+DETECTION_FACTORS = ("damage.depth", "passes", "pair", "set", "road")
+"""Columns of a detection design: crack depth, passes per state, campaign number,
+the campaign's role (:data:`CAMPAIGN_SETS`) and its road carpet; ``damage.at`` (the
+crack position) too when the study sets ``damage_at``."""
+CAMPAIGN_SETS = ("fit", "threshold", "false_alarm", "pod")
+"""Roles of detection campaigns: three independent healthy sets (fitting the
+detectors, setting the threshold, measuring the false-alarm rate) and the damaged
+campaigns (POD, nothing else)."""
+UNCERTAINTY_KEYS = (
+    "truck_sd",
+    "wander_sigma",
+    "coverage",
+    "bridge_stiffness",
+    "bridge_mass",
+)
+MULTIPLIER_KEYS = ("mean", "sd", "per")
+SCAN_KEYS = ("low", "high", "positions")
+DAMAGE_AT_STEP = 0.025
+"""Spacing (fraction of the span) of the crack positions a ``damage_at`` range is
+drawn from (one forward model per position and depth)."""
 
 
 class StudyError(ValueError):
@@ -402,9 +483,32 @@ class SobolStudy(Study):
         }
 
 
+@dataclass(frozen=True)
+class ScanSpec:
+    """Candidate crack positions of the scan detector: ``positions`` evenly spaced
+    from ``low`` to ``high`` (fractions of the span)."""
+
+    low: float = 0.05
+    high: float = 0.95
+    positions: int = 31
+
+    def grid(self) -> list[float]:
+        """The candidate positions (fractions of the span)."""
+        if self.positions == 1:
+            return [self.low]
+        step = (self.high - self.low) / (self.positions - 1)
+        return [self.low + i * step for i in range(self.positions)]
+
+
 @dataclass(frozen=True, kw_only=True)
 class DetectionStudy(Study):
-    """Campaigns of ``passes`` passes per state, ``pairs`` at each crack depth."""
+    """Campaigns of ``passes`` passes per state, ``pairs`` at each crack depth.
+
+    Depth 0 has three independent healthy sets of ``healthy_pairs`` campaigns each
+    (:data:`CAMPAIGN_SETS`). ``damage_at`` is None (the scenario's ``damage.at``), a
+    fraction of the span, or ``(low, high)`` (drawn per campaign from a grid of
+    :data:`DAMAGE_AT_STEP`); ``roads`` independent carpets share the campaigns.
+    """
 
     design: ClassVar[str] = "detection"
     depths: tuple[float, ...] = (0.0, 0.1, 0.2, 0.3, 0.4, 0.5)
@@ -415,12 +519,37 @@ class DetectionStudy(Study):
     bootstrap: int = 200
     signature_depth: float = 0.2
     uncertainty: Uncertainty = field(default_factory=Uncertainty)
+    healthy_pairs: int | None = None
+    scan: ScanSpec = field(default_factory=ScanSpec)
+    damage_at: float | tuple[float, float] | None = None
+    roads: int = 1
+    outputs: tuple[str, ...] = BLIND_DETECTORS
+
+    @property
+    def detectors(self) -> tuple[str, ...]:
+        """The detectors scored (the study's ``detectors``)."""
+        return self.outputs
+
+    @property
+    def healthy_per_set(self) -> int:
+        """Campaigns of each healthy set per number of passes."""
+        return self.pairs if self.healthy_pairs is None else self.healthy_pairs
+
+    def campaigns(self, depth: float) -> int:
+        """Campaigns per number of passes at ``depth`` (three sets at depth 0)."""
+        return 3 * self.healthy_per_set if depth == 0 else self.pairs
 
     def factor_names(self) -> list[str]:
-        return list(DETECTION_FACTORS)
+        extra = [] if self.damage_at is None else ["damage.at"]
+        return [*DETECTION_FACTORS, *extra]
+
+    def to_dict(self) -> dict:
+        out = super().to_dict()
+        del out["outputs"]  # the detectors
+        return out
 
     def n_evaluations(self) -> int:
-        return len(self.depths) * len(self.passes) * self.pairs
+        return len(self.passes) * sum(self.campaigns(d) for d in self.depths)
 
     def _design_dict(self) -> dict:
         return {
@@ -432,6 +561,15 @@ class DetectionStudy(Study):
             "bootstrap": self.bootstrap,
             "signature_depth": self.signature_depth,
             "uncertainty": asdict(self.uncertainty),
+            "detectors": list(self.outputs),
+            "healthy_pairs": self.healthy_per_set,
+            "scan": asdict(self.scan),
+            "damage_at": (
+                {"low": self.damage_at[0], "high": self.damage_at[1]}
+                if isinstance(self.damage_at, tuple)
+                else self.damage_at
+            ),
+            "roads": self.roads,
         }
 
 

@@ -565,6 +565,41 @@ properties:
           type: number
           exclusiveMinimum: 0
           exclusiveMaximum: 1
+        detectors:
+          description: 'detection: detectors scored, of bdpd_peak, scan, mahalanobis (blind)
+            and oracle_matched (an oracle: true crack position and bridge); default the blind
+            ones.'
+          type: array
+          minItems: 1
+          items:
+            type: string
+        healthy_pairs:
+          description: 'detection: campaigns of each of the three healthy sets (fit, threshold,
+            false alarms) per passes; default pairs.'
+          type: integer
+        scan:
+          description: 'detection: candidate crack positions of the scan detector, {low: 0.05,
+            high: 0.95, positions: 31} (fractions of the span).'
+          type: object
+          additionalProperties: false
+          properties:
+            low:
+              type: number
+            high:
+              type: number
+            positions:
+              type: integer
+        damage_at:
+          description: 'detection: crack position (fraction of the span; overrides damage.at)
+            or {low, high} drawn per campaign.'
+          type:
+          - number
+          - object
+          - 'null'
+        roads:
+          description: 'detection: independent road carpets the campaigns are spread over
+            (default 1).'
+          type: integer
         uncertainty:
           description: 'detection: random draws per campaign.'
           type: object
@@ -582,6 +617,38 @@ properties:
               - number
               - 'null'
               exclusiveMinimum: 0
+            bridge_stiffness:
+              description: 'true bridge property over the nominal model''s: normal multiplier
+                {mean, sd, per: campaign | state} (default: exact).'
+              type:
+              - object
+              - 'null'
+              additionalProperties: false
+              properties:
+                mean:
+                  type: number
+                sd:
+                  type: number
+                per:
+                  enum:
+                  - campaign
+                  - state
+            bridge_mass:
+              description: 'true bridge property over the nominal model''s: normal multiplier
+                {mean, sd, per: campaign | state} (default: exact).'
+              type:
+              - object
+              - 'null'
+              additionalProperties: false
+              properties:
+                mean:
+                  type: number
+                sd:
+                  type: number
+                per:
+                  enum:
+                  - campaign
+                  - state
             coverage:
               description: central probability of the offsets (default 0.987).
               type: number

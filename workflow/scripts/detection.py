@@ -8,15 +8,21 @@ from bdpd.study import detection_dataset, open_dataset
 
 def main(smk) -> None:
     log = open_log(smk.log[0])
-    study = json.loads(smk.params.study)["study"]
-    ds = detection_dataset(open_dataset(smk.input.samples), study, seed=smk.params.seed)
+    cfg = json.loads(smk.params.study)
+    ds = detection_dataset(
+        open_dataset(smk.input.samples),
+        cfg["study"],
+        seed=smk.params.seed,
+        defaults=cfg["defaults"],
+    )
     write_netcdf(ds, smk.output.detection)
-    for index in ds["index"].values:
-        d = ds.sel(index=index)
-        log(f"{index}: POD (passes x depth)\n{d.pod.values.round(3)}")
-        log(
-            f"{index}: min detectable depth per passes {d.min_detectable_depth.values.round(3)}"
-        )
+    for name in ds["detector"].values:
+        d = ds.sel(detector=name)
+        log(f"{name}: POD (passes x depth)\n{d.pod.values.round(3)}")
+        log(f"{name}: held-out false-alarm rate {d.false_alarm_rate.values.round(3)}")
+        log(f"{name}: min detectable depth {d.min_detectable_depth.values.round(3)}")
+    if "position_error" in ds:
+        log(f"scan |x - x_c| / L median\n{ds.position_error.values[..., 1].round(3)}")
 
 
 if __name__ == "__main__":
