@@ -295,3 +295,94 @@ def test_bad_detection_study(change, match):
 
     with pytest.raises(StudyError, match=match):
         validate_study("det", {"design": "detection", **change}, {})
+
+
+def test_uncertain_bridge_interpolates_the_forward_model():
+    """A true bridge with drawn EI and mass is the quadratic interpolation of forward
+    models at mean and mean +- 2 sd: against the direct model at a drawn value its AP
+    error is small beside the multipliers' own effect on the AP."""
+    from bdpd.detection import (
+        BridgeMixture,
+        Multiplier,
+        lagrange_weights,
+        multiplier_nodes,
+    )
+    from bdpd.inversion import apparent_profile
+
+    s = resolve({**SMALL, "damage": {"depth": 0.3}})
+    carpet = scenario_carpet(s, seed=4)
+    cache = ModelCache()
+    car = QuarterCar()
+
+    def responses(e, m):
+        t = {k: dict(v) for k, v in s.items()}
+        t["bridge"]["youngs_modulus"] *= e
+        t["bridge"]["density"] *= m
+        cross = cache.crossing(t, damaged=True, track=None)
+        return TrackResponses(cross, car, carpet, "coupled", 0.01)
+
+    def ap(pair):
+        acc, state = pair
+        return apparent_profile(
+            acc[0], acc[1], vehicle=car, dt=0.001, true_state=tuple(state)
+        )
+
+    ne = multiplier_nodes(Multiplier(0.97, 0.03))
+    nm = multiplier_nodes(Multiplier(1.0, 0.02))
+    assert ne == pytest.approx((0.91, 0.97, 1.03)) and multiplier_nodes(None) == (1.0,)
+    e, m = 0.97 + 1.3 * 0.03, 1.0 - 0.7 * 0.02
+    weights = np.outer(lagrange_weights(ne, e), lagrange_weights(nm, m)).ravel()
+    mix = BridgeMixture(tuple(responses(a, b) for a in ne for b in nm), weights)
+    y = 1.3
+    error = np.max(np.abs(ap(mix.at(y)) - ap(responses(e, m).at(y))))
+    effect = np.max(np.abs(ap(responses(e, m).at(y)) - ap(responses(1, 1).at(y))))
+    assert error < 0.1 * effect  # measured: 2.2e-6 m against 5.7e-5 m
+    # exact at a node
+    at_node = BridgeMixture(mix.responses, np.outer([0, 1, 0], [1, 0, 0]).ravel())
+    np.testing.assert_array_equal(at_node.at(y)[0], responses(0.97, 0.96).at(y)[0])
+
+
+def test_roads_positions_and_environmental_variation():
+    """roads: K spreads the campaigns over K carpets (POD per road); a damage_at
+    range draws each campaign's crack from its grid; per: state stiffness changes
+    between visits raise the BDPD spread of healthy campaigns."""
+    from bdpd.study.design import damage_grid
+
+    base = {
+        "design": "detection",
+        "depths": [0.0, 0.3],
+        "pairs": 6,
+        "healthy_pairs": 6,
+        "passes": [1],
+        "roads": 3,
+        "damage_at": {"low": 0.3, "high": 0.7},
+        "detectors": ["bdpd_peak", "oracle_matched"],
+        "scan": FEW,
+        "bootstrap": 10,
+        "uncertainty": {"truck_sd": 0.0, "wander_sigma": None},
+    }
+    samples, ds = run(base, SMALL)
+    np.testing.assert_array_equal(np.bincount(samples.road.values), [8, 8, 8])
+    grid = damage_grid((0.3, 0.7))
+    assert np.isin(samples.crack_at.values, grid).all()
+    assert np.unique(samples.crack_at.values).size > 3
+    assert ds.pod_road.dims == ("detector", "passes", "depth", "road")
+    assert ds.sizes["road"] == 3
+    # without wander or noise, healthy campaigns differ only between roads: none
+    healthy = samples.bdpd.values[samples["damage.depth"].values == 0]
+    np.testing.assert_array_equal(healthy, 0.0)
+    env = {
+        **base,
+        "roads": 1,
+        "damage_at": None,
+        "uncertainty": {
+            "truck_sd": 0.0,
+            "wander_sigma": None,
+            "bridge_stiffness": {"mean": 1.0, "sd": 0.03, "per": "state"},
+        },
+    }
+    samples2, _ = run(env, SMALL)
+    h2 = samples2.bdpd.values[samples2["damage.depth"].values == 0]
+    mult = samples2.bridge_stiffness.values
+    assert np.all(mult[:, 0] != mult[:, 1])  # drawn anew for the current state
+    assert np.max(np.abs(h2)) > 1e-5  # a healthy bridge 3 % stiffer or softer: BDPD
