@@ -282,6 +282,17 @@ SCENARIO: tuple[Param, ...] = (
         low=0.0,
     ),
     Param(
+        "road.lead_in",
+        0.0,
+        "Each pass starts from rest this far before the recorded stretch, on its own "
+        "lead-in road (an independent realisation of the road class joined "
+        "continuously to the carpet), so it enters the record in its own state "
+        "(0: at rest in static equilibrium at the record start).",
+        "m",
+        noun="a length",
+        low=0.0,
+    ),
+    Param(
         "road.lane_width",
         LANE_WIDTH,
         "Width of the carpet, from the deck edge (paper 3.6).",
@@ -430,6 +441,46 @@ SCENARIO: tuple[Param, ...] = (
                 ),
             ),
         ),
+    ),
+    Param(
+        "inversion.baseline_displacement_error",
+        0.0,
+        "Error of both initial displacements the inversion assumes for the baseline pass, "
+        "added to the pass's true state (initial_conditions true only).",
+        "m",
+        noun="an error",
+    ),
+    Param(
+        "inversion.baseline_velocity_error",
+        0.0,
+        "Error of both initial velocitys the inversion assumes for the baseline pass, "
+        "added to the pass's true state (initial_conditions true only).",
+        "m/s",
+        noun="an error",
+    ),
+    Param(
+        "inversion.monitoring_displacement_error",
+        0.0,
+        "Error of both initial displacements the inversion assumes for the monitoring pass, "
+        "added to the pass's true state (initial_conditions true only).",
+        "m",
+        noun="an error",
+    ),
+    Param(
+        "inversion.monitoring_velocity_error",
+        0.0,
+        "Error of both initial velocitys the inversion assumes for the monitoring pass, "
+        "added to the pass's true state (initial_conditions true only).",
+        "m/s",
+        noun="an error",
+    ),
+    Param(
+        "inversion.drift_removal",
+        "none",
+        "none, or approach: fit a quadratic in time to the monitoring minus the "
+        "baseline AP on the approach (after skip_s) and remove it (bdpd.drift).",
+        kind="choice",
+        choices=("none", "approach"),
     ),
     Param(
         "wander.baseline",

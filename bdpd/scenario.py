@@ -29,7 +29,7 @@ from bdpd.beam import table2_section
 from bdpd.difference import INDICATORS, bdpd, indicators
 from bdpd.measurement import MeasuredPass, measure_pass
 from bdpd.modal import modal_bridge
-from bdpd.road import Carpet, SmoothProfile, iso8608_carpet
+from bdpd.road import Carpet, SmoothProfile, iso8608_carpet, iso8608_profile
 from bdpd.simulation import beam_damage
 from bdpd.vbi import Crossing, crossing, simulate_pass
 from bdpd.vbi.kinematics import pass_kinematics
@@ -79,6 +79,7 @@ def _validate(s: dict) -> None:
         s[p.section][p.key] = parameters.check(p, s[p.section][p.key])
     _validate_supports(s)
     _validate_motion(s)
+    _validate_initial_conditions(s)
     width = deck_width(s)
     for which in ("baseline", "monitoring"):
         y = wheel_position(s, which)
@@ -151,6 +152,29 @@ def _validate_supports(s: dict) -> None:
             "damage.bearing_stiffness and damage.bearing_rotational_stiffness need "
             "damage.bearing (which support)"
         )
+
+
+DRIFT_SKIP_S = 1.0
+"""Seconds at the record start not used to fit the drift (``inversion.drift_removal:
+approach``): the suspension's response to the unknown entry state decays there
+(1.0 s as in :mod:`bdpd.campaign`)."""
+
+
+def _validate_initial_conditions(s: dict) -> None:
+    """Lead-in and drift removal need a constant-speed pass and a long enough
+    approach, naming the key."""
+    if s["road"]["lead_in"] > 0 and s["vehicle"]["acceleration"] != 0:
+        raise ValueError(
+            "road.lead_in needs a constant-speed pass (vehicle.acceleration = 0)"
+        )
+    if s["inversion"]["drift_removal"] == "approach":
+        t = s["road"]["approach"] / s["vehicle"]["speed"]
+        if t <= DRIFT_SKIP_S + 10 * s["measurement"]["dt"]:
+            raise ValueError(
+                f"inversion.drift_removal: approach needs road.approach longer than "
+                f"{DRIFT_SKIP_S:g} s of driving plus 10 samples to fit the drift on, "
+                f"got {s['road']['approach']:g} m ({t:.3g} s)"
+            )
 
 
 def _validate_motion(s: dict) -> None:
@@ -486,6 +510,120 @@ def vehicles(s: Mapping) -> tuple[QuarterCar, QuarterCar]:
     return vehicle, vehicle.scaled(**{k: s["inversion"][k] for k in PROPERTY_NAMES})
 
 
+class JoinedProfile:
+    """A lead-in road joined continuously to the recorded road at ``x_join``.
+
+    ``lead(x) + offset`` before ``x_join`` (the offset makes the two meet), the
+    recorded ``road`` from there on.
+    """
+
+    def __init__(self, lead, road, *, x_join: float) -> None:
+        self.lead, self.road, self.x_join = lead, road, float(x_join)
+        j = np.array([self.x_join])
+        self.offset = float(road.elevation(j)[0] - lead.elevation(j)[0])
+
+    def elevation(self, x):
+        x = np.asarray(x, dtype=float)
+        out = np.empty_like(x)
+        before = x < self.x_join
+        out[before] = self.lead.elevation(x[before]) + self.offset
+        out[~before] = self.road.elevation(x[~before])
+        return out
+
+    def describe(self) -> dict:
+        return {
+            "kind": "lead-in road joined to the recorded road",
+            "x_join": self.x_join,
+        }
+
+
+def lead_in_road(s: Mapping, *, seed):
+    """The independent lead-in road of one pass: ``road.lead_in`` metres of the road
+    class before the recorded stretch (None on a smooth road)."""
+    r = s["road"]
+    if r["class"] == "smooth":
+        return None
+    a, lead = r["approach"], r["lead_in"]
+    return iso8608_profile(
+        -a - lead - 1.0,
+        -a + 1.0,
+        road_class=r["class"],
+        gd_n0=r["gd_n0"],
+        spacing=r["spacing"],
+        seed=seed,
+    )
+
+
+def lead_in_forward(
+    s: Mapping,
+    *,
+    damaged: bool,
+    y: float,
+    carpet: Carpet | None,
+    vehicle: QuarterCar,
+    cache: ModelCache,
+    seed,
+):
+    """Forward pass that starts from rest ``road.lead_in`` before the record.
+
+    The vehicle starts in static equilibrium ``approach + lead_in`` before the
+    bridge, drives over its own lead-in road (:func:`lead_in_road`, joined to the
+    track at the record start) and is recorded from ``-approach`` on: the returned
+    pass holds only the recorded samples, and its ``initial_state`` is the state in
+    which the vehicle entered the record.
+    """
+    from dataclasses import replace
+
+    a, lead = s["road"]["approach"], s["road"]["lead_in"]
+    longer = {k: dict(v) for k, v in s.items()}
+    longer["road"]["approach"] = a + lead
+    plate = s["bridge"]["model"] == "plate"
+    cross = cache.crossing(longer, damaged=damaged, track=y if plate else None)
+    track = SmoothProfile() if carpet is None else carpet.track(y)
+    lead_road = lead_in_road(s, seed=seed)
+    road = track if lead_road is None else JoinedProfile(lead_road, track, x_join=-a)
+    res = simulate_pass(
+        cross, vehicle, road, solver=s["solver"]["method"], tol=s["solver"]["tol"]
+    )
+    if not hasattr(res, "body_displacement"):
+        raise ValueError("road.lead_in supports the quarter car only")
+    step = s["vehicle"]["speed"] * s["measurement"]["dt"]
+    i0 = int(np.searchsorted(res.x, -a - 1e-6 * step))
+    n = res.x.size
+    cut = {
+        f.name: getattr(res, f.name)[i0:]
+        for f in res.__dataclass_fields__.values()
+        if isinstance(getattr(res, f.name), np.ndarray)
+        and getattr(res, f.name).shape[:1] == (n,)
+    }
+    return replace(res, **cut, inputs={**res.inputs, "lead_in": lead})
+
+
+def inversion_initial_conditions(s: Mapping, which: str):
+    """The inversion's initial conditions of the ``which`` pass: ``true`` plus the
+    pass's ``inversion.<which>_displacement_error`` / ``_velocity_error``, or the
+    configured setting."""
+    ic = s["inversion"]["initial_conditions"]
+    du = s["inversion"][f"{which}_displacement_error"]
+    dv = s["inversion"][f"{which}_velocity_error"]
+    if isinstance(ic, str) and ic == "true" and (du != 0 or dv != 0):
+        return {"displacement": du, "velocity": dv}
+    return ic
+
+
+def remove_pair_drift(s: Mapping, monitoring: MeasuredPass, baseline: MeasuredPass):
+    """Monitoring AP with the drift of (monitoring - baseline AP) fitted on the
+    approach (after :data:`DRIFT_SKIP_S`) removed (:func:`bdpd.drift.remove_drift`)."""
+    from bdpd.drift import approach_mask, remove_drift
+
+    fm, fb = monitoring.forward, baseline.forward
+    t = fm.time
+    reference = np.interp(fm.x, fb.x, baseline.ap)
+    fit = approach_mask(t, fm.x, skip_s=DRIFT_SKIP_S, bridge_start=0.0)
+    corrected, _ = remove_drift(t, monitoring.ap, reference, fit=fit)
+    return corrected
+
+
 def scenario_pass(
     s: Mapping,
     *,
@@ -496,13 +634,16 @@ def scenario_pass(
     noise_seed=0,
     vehicle: QuarterCar | None = None,
     inversion_vehicle: QuarterCar | None = None,
+    lead_in_seed=None,
 ) -> MeasuredPass:
     """One pass of a resolved scenario: forward pass, noisy accelerations and AP.
 
     The ``baseline`` or ``monitoring`` pass (``which``: its transverse position) over
     the healthy or damaged bridge, on ``carpet`` (None: smooth road), with the noise of
     ``measurement.snr_db`` from ``noise_seed`` and the inversion settings of the
-    scenario. ``vehicle``/``inversion_vehicle`` default to :func:`vehicles`.
+    scenario. ``vehicle``/``inversion_vehicle`` default to :func:`vehicles`. With
+    ``road.lead_in > 0`` the pass starts from rest before the record on its own
+    lead-in road drawn from ``lead_in_seed`` (:func:`lead_in_forward`).
     """
     if vehicle is None or inversion_vehicle is None:
         vehicle, inversion_vehicle = vehicles(s)
@@ -512,14 +653,25 @@ def scenario_pass(
             f"wander.{which}: the wheel at y = {y:g} m is off the given carpet "
             f"[{carpet.y[0]:g}, {carpet.y[-1]:g}] m"
         )
-    res = cache.forward(s, damaged=damaged, y=y, carpet=carpet, vehicle=vehicle)
+    if s["road"]["lead_in"] > 0:
+        res = lead_in_forward(
+            s,
+            damaged=damaged,
+            y=y,
+            carpet=carpet,
+            vehicle=vehicle,
+            cache=cache,
+            seed=0 if lead_in_seed is None else lead_in_seed,
+        )
+    else:
+        res = cache.forward(s, damaged=damaged, y=y, carpet=carpet, vehicle=vehicle)
     return measure_pass(
         res,
         dt=s["measurement"]["dt"],
         inversion_vehicle=inversion_vehicle,
         snr_db=s["measurement"]["snr_db"],
         noise_seed=noise_seed,
-        initial_conditions=s["inversion"]["initial_conditions"],
+        initial_conditions=inversion_initial_conditions(s, which),
     )
 
 
@@ -556,10 +708,16 @@ def run_pair(
     vehicle, model = vehicles(s)
     span = bridge_length(s)
     grid = np.linspace(0.0, span, GRID_POINTS)
-    aps, truths, positions, lost = [], [], [], False
-    for which, damaged, noise_seed in (
-        ("baseline", False, noise_b),
-        ("monitoring", True, noise_m),
+    # lead-in roads: children 3 and 4 of the pair seed (the first three unchanged)
+    pair_ss = _pair_seed(seed)
+    lead_seeds = [
+        np.random.SeedSequence(pair_ss.entropy, spawn_key=(*pair_ss.spawn_key, k))
+        for k in (pair_ss.n_children_spawned + 3, pair_ss.n_children_spawned + 4)
+    ]
+    aps, truths, positions, lost, measured = [], [], [], False, []
+    for which, damaged, noise_seed, lead_seed in (
+        ("baseline", False, noise_b, lead_seeds[0]),
+        ("monitoring", True, noise_m, lead_seeds[1]),
     ):
         m = scenario_pass(
             s,
@@ -570,9 +728,14 @@ def run_pair(
             noise_seed=noise_seed,
             vehicle=vehicle,
             inversion_vehicle=model,
+            lead_in_seed=lead_seed,
         )
         res = m.forward
-        aps.append((res.x, m.ap))
+        measured.append(m)
+        ap = m.ap
+        if which == "monitoring" and s["inversion"]["drift_removal"] == "approach":
+            ap = remove_pair_drift(s, m, measured[0])
+        aps.append((res.x, ap))
         truths.append((res.x, res.bridge_displacement))
         positions.append(wheel_position(s, which))
         lost = lost or bool(res.contact_lost.any())
