@@ -60,6 +60,9 @@ BLIND_DETECTORS = ("bdpd_peak", "scan", "mahalanobis")
 ORACLE_DETECTORS = ("oracle_matched",)
 """Detectors that use the simulation's truth (reference only)."""
 DETECTORS = (*BLIND_DETECTORS, *ORACLE_DETECTORS)
+LEAD_IN_ROADS = 64
+"""Independent lead-in roads of a detection study (``road.lead_in > 0``): each pass
+of a campaign draws one of them (a bank keeps every pass a sum of cached responses)."""
 SIGMA_FLOOR = 1e-9
 """Smallest standard deviation of a scan amplitude (in reference-crack units) and,
 times the largest template value, of a BDPD point [m]: healthy campaigns without any
@@ -83,6 +86,7 @@ class TrackResponses:
     carpet: Carpet | None
     solver: str
     tol: float
+    lead: "LeadInBank | None" = None
     _lines: dict = field(default_factory=dict)
 
     def _line(self, j: int):
@@ -99,8 +103,16 @@ class TrackResponses:
             )
         return self._lines[j]
 
-    def at(self, y: float) -> tuple[np.ndarray, np.ndarray]:
-        """(accelerations (2, steps), initial state (4,)) of a pass at position ``y``."""
+    def at(self, y: float, lead: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(accelerations (2, steps), initial state (4,)) of a pass at position ``y``,
+        entering the record after lead-in road ``lead`` of :attr:`lead` (if any)."""
+        acc, st = self._at(y)
+        if lead is None or self.lead is None:
+            return acc, st
+        da, ds = self.lead.delta(lead)
+        return acc + da, st + ds
+
+    def _at(self, y: float) -> tuple[np.ndarray, np.ndarray]:
         if self.carpet is None:
             return self._line(0)
         ys = self.carpet.y
@@ -115,6 +127,101 @@ class TrackResponses:
             return a0, s0
         a1, s1 = self._line(j + 1)
         return (1 - w) * a0 + w * a1, (1 - w) * s0 + w * s1
+
+
+@dataclass(eq=False)
+class LeadInBank:
+    """What independent lead-in roads add to a recorded pass (exact by linearity).
+
+    The chain is affine in the road, and a vehicle on a flat lead-in at the record's
+    start elevation arrives at rest, exactly as a pass that starts there; so a pass
+    with lead-in road ``j`` is the cached pass plus the response to the lead-in's
+    deviation from that flat road (zero on the record), minus the response to no
+    road, both on the crossing ``long_cross`` that starts ``lead_in`` earlier.
+
+    Attributes
+    ----------
+    long_cross : Crossing
+        The crossing with ``approach + lead_in``.
+    vehicle : QuarterCar
+    roads : list of profiles
+        The lead-in roads (each :func:`bdpd.scenario.lead_in_road`).
+    x_join : float
+        Start of the record, ``-approach`` [m].
+    record_x : ndarray
+        Positions of the recorded samples (the short crossing's ``x``).
+    """
+
+    long_cross: Crossing
+    vehicle: QuarterCar
+    solver: str
+    tol: float
+    roads: list
+    x_join: float
+    record_x: np.ndarray
+    _deltas: dict = field(default_factory=dict)
+
+    def _record(self, res) -> tuple[np.ndarray, np.ndarray]:
+        acc = np.stack([res.body_acceleration, res.axle_acceleration])
+        st = np.stack(
+            [
+                res.body_displacement,
+                res.axle_displacement,
+                res.body_velocity,
+                res.axle_velocity,
+            ]
+        )
+        x = res.x
+        out_a = np.array([np.interp(self.record_x, x, c) for c in acc])
+        out_s = np.array([np.interp(self.record_x[0], x, c) for c in st])
+        return out_a, out_s
+
+    def delta(self, j: int) -> tuple[np.ndarray, np.ndarray]:
+        """(accelerations, entry state) added by lead-in road ``j``."""
+        if "zero" not in self._deltas:
+            from bdpd.road import SmoothProfile
+
+            self._deltas["zero"] = self._record(
+                simulate_pass(
+                    self.long_cross,
+                    self.vehicle,
+                    SmoothProfile(),
+                    solver=self.solver,
+                    tol=self.tol,
+                )
+            )
+        if j not in self._deltas:
+            road = _Deviation(self.roads[j], self.x_join)
+            a, st = self._record(
+                simulate_pass(
+                    self.long_cross,
+                    self.vehicle,
+                    road,
+                    solver=self.solver,
+                    tol=self.tol,
+                )
+            )
+            a0, s0 = self._deltas["zero"]
+            self._deltas[j] = (a - a0, st - s0)
+        return self._deltas[j]
+
+
+class _Deviation:
+    """A lead-in road minus its value at the join, and zero from the join on."""
+
+    def __init__(self, lead, x_join: float) -> None:
+        self.lead, self.x_join = lead, x_join
+        self.level = float(lead.elevation(np.array([x_join]))[0])
+
+    def elevation(self, x):
+        x = np.asarray(x, dtype=float)
+        out = np.zeros_like(x)
+        before = x < self.x_join
+        out[before] = self.lead.elevation(x[before]) - self.level
+        return out
+
+    def describe(self) -> dict:
+        return {"kind": "lead-in deviation"}
 
 
 class _GridLine:
@@ -454,13 +561,13 @@ class BridgeMixture:
     def vehicle(self) -> QuarterCar:
         return self.responses[0].vehicle
 
-    def at(self, y: float) -> tuple[np.ndarray, np.ndarray]:
+    def at(self, y: float, lead: int | None = None) -> tuple[np.ndarray, np.ndarray]:
         """(accelerations (2, steps), initial state (4,)) of a pass at ``y``."""
         if len(self.responses) == 1:
-            return self.responses[0].at(y)
+            return self.responses[0].at(y, lead)
         acc, st = 0.0, 0.0
         for r, w in zip(self.responses, self.weights, strict=True):
-            a, s0 = r.at(y)
+            a, s0 = r.at(y, lead)
             acc, st = acc + w * a, st + w * s0
         return acc, st
 
@@ -473,13 +580,20 @@ def campaign_bdpd(
     passes: int,
     uncertainty: Uncertainty,
     seed: np.random.SeedSequence,
+    lead_roads: int = 0,
 ) -> np.ndarray:
     """BDPD [m] on the common grid of one campaign of ``passes`` passes per state.
 
-    ``s`` is the resolved scenario (its ``measurement.snr_db``, ``road.track`` and
-    inversion initial conditions are used); ``healthy`` and ``current`` give the
-    passes of the baseline and monitoring states.
+    ``s`` is the resolved scenario (its ``measurement.snr_db``, ``road.track``,
+    inversion initial conditions and errors, and drift removal are used); ``healthy``
+    and ``current`` give the passes of the baseline and monitoring states. With
+    ``lead_roads`` > 0 every pass draws one of that many lead-in roads
+    (:class:`LeadInBank`) and enters the record in its own state.
     """
+    from bdpd.drift import approach_mask, remove_drift
+    from bdpd.scenario import DRIFT_SKIP_S, inversion_initial_conditions
+
+    lead_seed = np.random.SeedSequence(seed.entropy, spawn_key=(*seed.spawn_key, 4))
     pos_seed, truck_seed, noise_seed = seed.spawn(3)
     rng = np.random.default_rng(pos_seed)
     y0 = s["road"]["track"] * deck_width(s)
@@ -498,12 +612,18 @@ def campaign_bdpd(
     model = healthy.vehicle.scaled(**dict(zip(PROPERTY_NAMES, mult, strict=True)))
     snr = s["measurement"]["snr_db"]
     noise_rng = np.random.default_rng(noise_seed)
+    leads = (
+        np.random.default_rng(lead_seed).integers(0, lead_roads, (2, passes))
+        if lead_roads
+        else None
+    )
     aps = []
     for state, responses in enumerate((healthy, current)):
         acc_sum = 0.0
         state_sum = 0.0
         for k in range(passes):
-            acc, st = responses.at(y0 + offsets[state, k])
+            lead = None if leads is None else int(leads[state, k])
+            acc, st = responses.at(y0 + offsets[state, k], lead)
             if snr is not None:
                 sigma = np.array(
                     [noise_std(acc[0], snr_db=snr), noise_std(acc[1], snr_db=snr)]
@@ -517,12 +637,18 @@ def campaign_bdpd(
             acc_mean[1],
             vehicle=model,
             dt=responses.cross.dt,
-            initial_conditions=s["inversion"]["initial_conditions"],
+            initial_conditions=inversion_initial_conditions(
+                s, ("baseline", "monitoring")[state]
+            ),
             true_state=tuple(st_mean),
         )
         aps.append(ap)
     cross = healthy.cross
     x = cross.x
+    if s["inversion"]["drift_removal"] == "approach":
+        t = cross.dt * np.arange(x.size)
+        fit = approach_mask(t, x, skip_s=DRIFT_SKIP_S, bridge_start=0.0)
+        aps[1], _ = remove_drift(t, aps[1], aps[0], fit=fit)
     grid = np.linspace(0.0, cross.bridge.length, GRID_POINTS)
     return np.interp(grid, x, aps[1]) - np.interp(grid, x, aps[0])
 
@@ -536,6 +662,8 @@ __all__ = [
     "DETECTORS",
     "ORACLE_DETECTORS",
     "HealthyModel",
+    "LEAD_IN_ROADS",
+    "LeadInBank",
     "Multiplier",
     "ScanResult",
     "TemplateBank",

@@ -19,7 +19,7 @@ import xarray as xr
 
 from bdpd import __version__, parameters
 from bdpd.road import Carpet
-from bdpd.scenario import GRID_POINTS, ModelCache, resolve, run_pair
+from bdpd.scenario import GRID_POINTS, ModelCache, build_crossing, resolve, run_pair
 from bdpd.scenario import scenario_carpet as _scenario_carpet
 from bdpd.study.cf import cf, output_units
 from bdpd.study.parse import as_study, study_scenario
@@ -315,7 +315,9 @@ def campaign_evaluator(
     the study's road stream (road 0: the stream itself, as with one road).
     """
     from bdpd.detection import (
+        LEAD_IN_ROADS,
         BridgeMixture,
+        LeadInBank,
         TrackResponses,
         bdpd_peak,
         bridge_draws,
@@ -340,6 +342,17 @@ def campaign_evaluator(
     vehicle = QuarterCar(**{k: base["vehicle"][k] for k in PROPERTY_NAMES})
     unc = study.uncertainty
     nodes = (multiplier_nodes(unc.bridge_stiffness), multiplier_nodes(unc.bridge_mass))
+    lead_in = base["road"]["lead_in"]
+    lead_roads = []
+    if lead_in > 0:
+        from bdpd.scenario import lead_in_road
+
+        lead_roads = [
+            lead_in_road(base, seed=child_seed(road_stream, 0, j))
+            for j in range(LEAD_IN_ROADS)
+        ]
+        if lead_roads[0] is None:  # smooth road: a lead-in changes nothing
+            lead_roads = []
     responses: dict[tuple, TrackResponses] = {}
 
     def track_responses(
@@ -353,12 +366,26 @@ def campaign_evaluator(
             s["bridge"]["youngs_modulus"] *= stiffness  # the true bridge
             s["bridge"]["density"] *= mass
             cross = cache.crossing(s, damaged=depth > 0, track=None)
+            lead = None
+            if lead_roads:
+                longer = {k: dict(v) for k, v in s.items()}
+                longer["road"]["approach"] += lead_in
+                lead = LeadInBank(
+                    build_crossing(longer, damaged=depth > 0, track=None),
+                    vehicle,
+                    base["solver"]["method"],
+                    base["solver"]["tol"],
+                    lead_roads,
+                    -s["road"]["approach"],
+                    cross.x,
+                )
             responses[key] = TrackResponses(
                 cross,
                 vehicle,
                 carpets[road],
                 base["solver"]["method"],
                 base["solver"]["tol"],
+                lead,
             )
         return responses[key]
 
@@ -394,6 +421,7 @@ def campaign_evaluator(
             passes=int(passes_col[row]),
             uncertainty=unc,
             seed=row_seed,
+            lead_roads=len(lead_roads),
         )
         return {
             "bdpd": curve,
