@@ -44,10 +44,13 @@ studies:
       wander.monitoring: {dist: blab_litzka, sigma: 0.25}
 
   sobol_main:                       # global sensitivity over every uncertainty source
+    # initial conditions: errors of the entry state the inversion assumes, sd 5 mm and
+    # 0.05 m/s per pass (the sd of the state a vehicle enters the record in after a
+    # 100 m class A lead-in: 9 / 2 mm and 0.037 / 0.084 m/s, body / axle, 30 roads)
     design: sobol
     n_base: 256
     second_order: false
-    factors:
+    factors: &sobol_main_factors
       damage.depth: {dist: uniform, low: 0.0, high: 0.5}
       inversion.body_mass: {dist: normal, mean: 1.0, sd: 0.1}
       inversion.axle_mass: {dist: normal, mean: 1.0, sd: 0.1}
@@ -57,27 +60,65 @@ studies:
       measurement.snr_db: {dist: uniform, low: 40, high: 80}
       wander.baseline: {dist: blab_litzka}
       wander.monitoring: {dist: blab_litzka}
+      inversion.baseline_displacement_error: {dist: normal, mean: 0.0, sd: 0.005}
+      inversion.monitoring_displacement_error: {dist: normal, mean: 0.0, sd: 0.005}
+      inversion.baseline_velocity_error: {dist: normal, mean: 0.0, sd: 0.05}
+      inversion.monitoring_velocity_error: {dist: normal, mean: 0.0, sd: 0.05}
     outputs: [bdpd_peak, bdpd_at_damage, bdpd_rms, bdpd_error]
 
+  sobol_main_drift:                 # sobol_main with the approach drift removal
+    design: sobol
+    n_base: 128
+    second_order: false
+    inversion: {drift_removal: approach}
+    factors: *sobol_main_factors
+    outputs: [bdpd_peak, bdpd_at_damage, bdpd_rms, bdpd_error]
+
+  # Detection (README "Beyond the paper"): every campaign has three independent
+  # healthy sets (fit the detectors / set the threshold / measure false alarms) and
+  # damaged campaigns for POD only. Blind detectors see the BDPD and the nominal
+  # models; oracle_matched knows the true crack and bridge (a bound, not a method).
+  # Heavier versions: --configfile config/full.yaml.
   detection:                        # beyond the paper: POD and false alarms, single passes
     design: detection
     depths: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]
-    pairs: 2000                     # campaigns per depth
+    pairs: 300                      # damaged campaigns per depth; 3 x 300 healthy
     passes: [1]
+    detectors: [bdpd_peak, scan, mahalanobis, oracle_matched]
     false_alarm_rate: 0.05
     pod_target: 0.9
     uncertainty: {truck_sd: 0.1, wander_sigma: 0.25}
     measurement: {snr_db: 60.0}
-    chunk_size: 2000
+    chunk_size: 1200
 
   detection_passes:                 # beyond the paper: how many passes overcome wander?
     design: detection
     depths: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]
-    pairs: 200
-    passes: [1, 4, 16, 64, 256]
+    pairs: 100
+    passes: [1, 4, 16, 64]
+    detectors: [bdpd_peak, scan, mahalanobis, oracle_matched]
     uncertainty: {truck_sd: 0.1, wander_sigma: 0.25}
     measurement: {snr_db: 60.0}
-    chunk_size: 200
+    chunk_size: 400
+
+  detection_field:                  # what the owner faces: a crack at 0.3 L, a model
+    # 2 % off in EI that also changes 2 % between visits, 4 roads, every pass entering
+    # from a 100 m lead-in, inverted from rest with the approach drift removal
+    design: detection
+    depths: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]
+    pairs: 60
+    passes: [4, 16, 64]
+    roads: 4
+    damage_at: 0.3
+    detectors: [bdpd_peak, scan, mahalanobis, oracle_matched]
+    uncertainty:
+      truck_sd: 0.1
+      wander_sigma: 0.25
+      bridge_stiffness: {mean: 0.98, sd: 0.02, per: state}
+    measurement: {snr_db: 60.0}
+    road: {lead_in: 100.0}
+    inversion: {initial_conditions: zero, drift_removal: approach}
+    chunk_size: 360
 
   # --------------------------------------------------------------------------------
   bearing_vs_crack:                 # beyond the paper: a bearing's signature vs a crack's

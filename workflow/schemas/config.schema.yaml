@@ -253,6 +253,14 @@ properties:
             type: number
             minimum: 0.0
             default: 0.0
+          lead_in:
+            description: 'Each pass starts from rest this far before the recorded stretch,
+              on its own lead-in road (an independent realisation of the road class joined
+              continuously to the carpet), so it enters the record in its own state (0: at
+              rest in static equilibrium at the record start) [m].'
+            type: number
+            minimum: 0.0
+            default: 0.0
           lane_width:
             description: Width of the carpet, from the deck edge (paper 3.6) [m].
             type: number
@@ -403,6 +411,35 @@ properties:
                   type: number
                   default: 0.0
             default: 'true'
+          baseline_displacement_error:
+            description: Error of both initial displacements the inversion assumes for the
+              baseline pass, added to the pass's true state (initial_conditions true only)
+              [m].
+            type: number
+            default: 0.0
+          baseline_velocity_error:
+            description: Error of both initial velocitys the inversion assumes for the baseline
+              pass, added to the pass's true state (initial_conditions true only) [m/s].
+            type: number
+            default: 0.0
+          monitoring_displacement_error:
+            description: Error of both initial displacements the inversion assumes for the
+              monitoring pass, added to the pass's true state (initial_conditions true only)
+              [m].
+            type: number
+            default: 0.0
+          monitoring_velocity_error:
+            description: Error of both initial velocitys the inversion assumes for the monitoring
+              pass, added to the pass's true state (initial_conditions true only) [m/s].
+            type: number
+            default: 0.0
+          drift_removal:
+            description: 'none, or approach: fit a quadratic in time to the monitoring minus
+              the baseline AP on the approach (after skip_s) and remove it (bdpd.drift).'
+            enum:
+            - none
+            - approach
+            default: none
       wander:
         type: object
         additionalProperties: false

@@ -1,0 +1,33 @@
+# Opt-in heavy versions of the detection studies (README "Beyond the paper"), laid over
+# config/config.yaml:  snakemake -j2 all --configfile config/full.yaml
+# Hours on 2 cores, not part of the default run.
+studies:
+  detection:
+    pairs: 2000
+    healthy_pairs: 2000
+    chunk_size: 2000
+  detection_passes:
+    pairs: 400
+    passes: [1, 4, 16, 64, 256]
+    chunk_size: 400
+  detection_field:
+    pairs: 300
+    passes: [4, 16, 64, 256]
+    chunk_size: 300
+  detection_owner:                  # crack anywhere in [0.2, 0.8] L, 8 roads
+    design: detection
+    depths: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]
+    pairs: 200
+    passes: [16, 64]
+    roads: 8
+    damage_at: {low: 0.2, high: 0.8}
+    detectors: [bdpd_peak, scan, mahalanobis, oracle_matched]
+    uncertainty:
+      truck_sd: 0.1
+      wander_sigma: 0.25
+      bridge_stiffness: {mean: 1.0, sd: 0.03, per: state}
+      bridge_mass: {mean: 1.0, sd: 0.02, per: campaign}
+    measurement: {snr_db: 60.0}
+    road: {lead_in: 100.0}
+    inversion: {initial_conditions: zero, drift_removal: approach}
+    chunk_size: 200
