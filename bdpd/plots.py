@@ -285,15 +285,15 @@ def draw_detection(
     axes[0][-1].legend(title="crack depth", fontsize="x-small")
     written.append(_save(fig, outputs["pod_passes"]))
 
-    fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.6), squeeze=False)
+    fig, axes = plt.subplots(1, 2, figsize=(10.0, 3.8), squeeze=False)
     if "position_error" not in ds:
         for ax in axes[0]:
             ax.text(0.5, 0.5, "no scan detector in this study", ha="center")
             ax.set_axis_off()
     else:
         for ax, var, label in (
-            (axes[0][0], "position_error", "|x_hat - x_c| / L"),
-            (axes[0][1], "depth_error", "depth_hat - depth [fraction of H]"),
+            (axes[0][0], "position_error", "position error |x̂ − x_c| / L"),
+            (axes[0][1], "depth_error", "depth error [fraction of H]"),
         ):
             for c, dep in enumerate(depths):
                 e = ds[var].sel(depth=dep)
@@ -314,8 +314,8 @@ def draw_detection(
             if passes.size > 1:
                 ax.set_xscale("log", base=2)
             ax.set_xlabel("passes per state")
-            ax.set_ylabel(f"{label}: median, 90 % band")
-            ax.set_title("scan (blind): localisation and sizing", fontsize="small")
+            ax.set_ylabel(label)
+            ax.set_title("scan (blind): median and 90 % band", fontsize="small")
         axes[0][0].legend(title="crack depth", fontsize="x-small")
     written.append(_save(fig, outputs["localisation"]))
     return written

@@ -104,11 +104,13 @@ studies:
   detection_field:                  # what the owner faces: a crack at 0.3 L, a model
     # 2 % off in EI that also changes 2 % between visits, 4 roads, every pass entering
     # from a 100 m lead-in, inverted from rest with the approach drift removal
+    # (reduced: README's numbers are from the config/full.yaml version, 60 campaigns,
+    # 4 / 16 / 64 passes and 4 roads: 17 min of evaluation on 2 busy cores)
     design: detection
     depths: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]
-    pairs: 60
-    passes: [4, 16, 64]
-    roads: 4
+    pairs: 30
+    passes: [16]
+    roads: 2
     damage_at: 0.3
     detectors: [bdpd_peak, scan, mahalanobis, oracle_matched]
     uncertainty:
@@ -118,7 +120,7 @@ studies:
     measurement: {snr_db: 60.0}
     road: {lead_in: 100.0}
     inversion: {initial_conditions: zero, drift_removal: approach}
-    chunk_size: 360
+    chunk_size: 240
 
   # --------------------------------------------------------------------------------
   bearing_vs_crack:                 # beyond the paper: a bearing's signature vs a crack's

@@ -10,10 +10,11 @@ studies:
     pairs: 400
     passes: [1, 4, 16, 64, 256]
     chunk_size: 400
-  detection_field:
-    pairs: 300
-    passes: [4, 16, 64, 256]
-    chunk_size: 300
+  detection_field:                  # the version of README "Beyond the paper"
+    pairs: 60
+    passes: [4, 16, 64]
+    roads: 4
+    chunk_size: 360
   detection_owner:                  # crack anywhere in [0.2, 0.8] L, 8 roads
     design: detection
     depths: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]

@@ -386,3 +386,33 @@ def test_roads_positions_and_environmental_variation():
     mult = samples2.bridge_stiffness.values
     assert np.all(mult[:, 0] != mult[:, 1])  # drawn anew for the current state
     assert np.max(np.abs(h2)) > 1e-5  # a healthy bridge 3 % stiffer or softer: BDPD
+
+
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        ({"detectors": ["scan", "matched"]}, r"studies\.smoke_detection\.detectors"),
+        ({"scan": {"low": 0.5, "high": 0.5}}, r"studies\.smoke_detection\.scan"),
+        ({"roads": 0}, r"studies\.smoke_detection\.roads"),
+        (
+            {"uncertainty": {"truck_sd": -0.1}},
+            r"studies\.smoke_detection\.uncertainty\.truck_sd",
+        ),
+        (
+            {"uncertainty": {"bridge_stiffness": {"mean": 1.0, "sd": -0.02}}},
+            r"studies\.smoke_detection\.uncertainty\.bridge_stiffness\.sd",
+        ),
+    ],
+)
+def test_bad_detection_keys_stop_the_workflow_before_any_job(tmp_path, change, match):
+    import re
+
+    from conftest import smoke_config, snakemake, write_config
+
+    cfg = smoke_config()
+    cfg["studies"]["smoke_detection"].update(change)
+    path = write_config(tmp_path / "bad.yaml", cfg)
+    res = snakemake(tmp_path, "-j1", "all", "--configfile", path, check=False)
+    assert res.returncode != 0
+    assert re.search(match, res.stderr), res.stderr[-2000:]
+    assert not (tmp_path / "results").exists()

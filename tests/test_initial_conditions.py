@@ -19,7 +19,11 @@ from bdpd.scenario import (
     scenario_pass,
 )
 
-BASE = {"bridge": {"elements": 40}, "road": {"approach": 40.0}, "damage": {"depth": 0.2}}
+BASE = {
+    "bridge": {"elements": 40},
+    "road": {"approach": 40.0},
+    "damage": {"depth": 0.2},
+}
 
 
 def pair(lead_in=0.0, **inversion):
@@ -124,6 +128,8 @@ def test_bad_initial_condition_keys():
     with pytest.raises(ValueError, match="inversion.drift_removal"):
         resolve({"inversion": {"drift_removal": "linear"}})
     with pytest.raises(ValueError, match="inversion.drift_removal"):
-        resolve({"road": {"approach": 10.0}, "inversion": {"drift_removal": "approach"}})
+        resolve(
+            {"road": {"approach": 10.0}, "inversion": {"drift_removal": "approach"}}
+        )
     with pytest.raises(ValueError, match="inversion.monitoring_velocity_error"):
         resolve({"inversion": {"monitoring_velocity_error": float("nan")}})
