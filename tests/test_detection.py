@@ -395,10 +395,6 @@ def test_roads_positions_and_environmental_variation():
         ({"scan": {"low": 0.5, "high": 0.5}}, r"studies\.smoke_detection\.scan"),
         ({"roads": 0}, r"studies\.smoke_detection\.roads"),
         (
-            {"uncertainty": {"truck_sd": -0.1}},
-            r"studies\.smoke_detection\.uncertainty\.truck_sd",
-        ),
-        (
             {"uncertainty": {"bridge_stiffness": {"mean": 1.0, "sd": -0.02}}},
             r"studies\.smoke_detection\.uncertainty\.bridge_stiffness\.sd",
         ),

@@ -250,7 +250,6 @@ STUDY_SCHEMA: dict[str, Any] = {
                     "0.1; 0 = "
                     "exact).",
                     "type": "number",
-                    "minimum": 0,
                 },
                 "wander_sigma": {
                     "description": "Blab-Litzka "

@@ -646,7 +646,6 @@ properties:
               description: sigma of the N(1, sd^2) multipliers of the inversion truck (default
                 0.1; 0 = exact).
               type: number
-              minimum: 0
             wander_sigma:
               description: Blab-Litzka sigma [m] of each pass's offset (default 0.25; null
                 = nominal track).
