@@ -33,6 +33,7 @@ studies:
     pairs: 20
     passes: [1, 2]
     bootstrap: 20
+    scan: {positions: 19}
     chunk_size: 40
     measurement: {snr_db: 60.0}
   smoke_vehicles:

@@ -199,3 +199,16 @@ def test_positioning_errors_are_refused_for_multi_axle_vehicles(measurement):
     }
     with pytest.raises(ValueError, match="quarter car only"):
         resolve(s)
+
+
+@pytest.mark.parametrize(
+    "section, match",
+    [
+        ({"vehicle": {"model": "half_car"}}, "vehicle.model must be quarter_car"),
+        ({"measurement": {"chainage_error_sd": 1.0}}, "chainage_error_sd must be 0"),
+    ],
+)
+def test_detection_design_refuses_what_its_campaigns_do_not_model(section, match):
+    study = {"design": "detection", "depths": [0.0, 0.2], "pairs": 4, **section}
+    with pytest.raises(ValueError, match=match):
+        parse_study("d", study, {"road": {"approach": 100.0}})

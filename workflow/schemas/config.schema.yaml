@@ -297,6 +297,14 @@ properties:
             type: number
             minimum: 0.0
             default: 0.0
+          lead_in:
+            description: 'Each pass starts from rest this far before the recorded stretch,
+              on its own lead-in road (an independent realisation of the road class joined
+              continuously to the carpet), so it enters the record in its own state (0: at
+              rest in static equilibrium at the record start) [m].'
+            type: number
+            minimum: 0.0
+            default: 0.0
           lane_width:
             description: Width of the carpet, from the deck edge (paper 3.6) [m].
             type: number
@@ -496,6 +504,35 @@ properties:
                   type: number
                   default: 0.0
             default: 'true'
+          baseline_displacement_error:
+            description: Error of both initial displacements the inversion assumes for the
+              baseline pass, added to the pass's true state (initial_conditions true only)
+              [m].
+            type: number
+            default: 0.0
+          baseline_velocity_error:
+            description: Error of both initial velocitys the inversion assumes for the baseline
+              pass, added to the pass's true state (initial_conditions true only) [m/s].
+            type: number
+            default: 0.0
+          monitoring_displacement_error:
+            description: Error of both initial displacements the inversion assumes for the
+              monitoring pass, added to the pass's true state (initial_conditions true only)
+              [m].
+            type: number
+            default: 0.0
+          monitoring_velocity_error:
+            description: Error of both initial velocitys the inversion assumes for the monitoring
+              pass, added to the pass's true state (initial_conditions true only) [m/s].
+            type: number
+            default: 0.0
+          drift_removal:
+            description: 'none, or approach: fit a quadratic in time to the monitoring minus
+              the baseline AP on the approach (after skip_s) and remove it (bdpd.drift).'
+            enum:
+            - none
+            - approach
+            default: none
       wander:
         type: object
         additionalProperties: false
@@ -658,6 +695,41 @@ properties:
           type: number
           exclusiveMinimum: 0
           exclusiveMaximum: 1
+        detectors:
+          description: 'detection: detectors scored, of bdpd_peak, scan, mahalanobis (blind)
+            and oracle_matched (an oracle: true crack position and bridge); default the blind
+            ones.'
+          type: array
+          minItems: 1
+          items:
+            type: string
+        healthy_pairs:
+          description: 'detection: campaigns of each of the three healthy sets (fit, threshold,
+            false alarms) per passes; default pairs.'
+          type: integer
+        scan:
+          description: 'detection: candidate crack positions of the scan detector, {low: 0.05,
+            high: 0.95, positions: 31} (fractions of the span).'
+          type: object
+          additionalProperties: false
+          properties:
+            low:
+              type: number
+            high:
+              type: number
+            positions:
+              type: integer
+        damage_at:
+          description: 'detection: crack position (fraction of the span; overrides damage.at)
+            or {low, high} drawn per campaign.'
+          type:
+          - number
+          - object
+          - 'null'
+        roads:
+          description: 'detection: independent road carpets the campaigns are spread over
+            (default 1).'
+          type: integer
         uncertainty:
           description: 'detection: random draws per campaign.'
           type: object
@@ -667,7 +739,6 @@ properties:
               description: sigma of the N(1, sd^2) multipliers of the inversion truck (default
                 0.1; 0 = exact).
               type: number
-              minimum: 0
             wander_sigma:
               description: Blab-Litzka sigma [m] of each pass's offset (default 0.25; null
                 = nominal track).
@@ -675,6 +746,38 @@ properties:
               - number
               - 'null'
               exclusiveMinimum: 0
+            bridge_stiffness:
+              description: 'true bridge property over the nominal model''s: normal multiplier
+                {mean, sd, per: campaign | state} (default: exact).'
+              type:
+              - object
+              - 'null'
+              additionalProperties: false
+              properties:
+                mean:
+                  type: number
+                sd:
+                  type: number
+                per:
+                  enum:
+                  - campaign
+                  - state
+            bridge_mass:
+              description: 'true bridge property over the nominal model''s: normal multiplier
+                {mean, sd, per: campaign | state} (default: exact).'
+              type:
+              - object
+              - 'null'
+              additionalProperties: false
+              properties:
+                mean:
+                  type: number
+                sd:
+                  type: number
+                per:
+                  enum:
+                  - campaign
+                  - state
             coverage:
               description: central probability of the offsets (default 0.987).
               type: number
