@@ -52,8 +52,9 @@ from bdpd.road import Carpet
 from bdpd.scenario import GRID_POINTS, ModelCache, deck_width, resolve, run_pair
 from bdpd.transverse import DEFAULT_COVERAGE, laplace_scale
 from bdpd.truck_errors import sample_multipliers
-from bdpd.vbi import Crossing, simulate_pass
-from bdpd.vehicle import PROPERTY_NAMES, QuarterCar
+from bdpd.vbi import AxlePassResult, Crossing, simulate_pass
+from bdpd.vehicle import PROPERTY_NAMES, QuarterCar, as_linear
+from bdpd.vehicle.scaling import scaled_vehicle
 
 BLIND_DETECTORS = ("bdpd_peak", "scan", "mahalanobis")
 """Detectors that see only the measured BDPDs, the nominal models and healthy data."""
@@ -97,10 +98,17 @@ class TrackResponses:
             res = simulate_pass(
                 self.cross, self.vehicle, road, solver=self.solver, tol=self.tol
             )
-            self._lines[j] = (
-                np.stack([res.body_acceleration, res.axle_acceleration]),
-                np.array(res.initial_state),
-            )
+            if isinstance(res, AxlePassResult):  # every sensor, the vehicle's order
+                st = res.initial_state
+                self._lines[j] = (
+                    np.stack(list(res.sensor_accelerations().values())),
+                    np.concatenate([st.displacement, st.velocity, st.contact_rate]),
+                )
+            else:
+                self._lines[j] = (
+                    np.stack([res.body_acceleration, res.axle_acceleration]),
+                    np.array(res.initial_state),
+                )
         return self._lines[j]
 
     def at(self, y: float, lead: int | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -609,7 +617,8 @@ def campaign_bdpd(
         mult = sample_multipliers(1, sd=uncertainty.truck_sd, seed=truck_seed)[0]
     else:
         mult = np.ones(len(PROPERTY_NAMES))
-    model = healthy.vehicle.scaled(**dict(zip(PROPERTY_NAMES, mult, strict=True)))
+    model = scaled_vehicle(healthy.vehicle, dict(zip(PROPERTY_NAMES, mult, strict=True)))
+    multi = not isinstance(healthy.vehicle, QuarterCar)
     snr = s["measurement"]["snr_db"]
     noise_rng = np.random.default_rng(noise_seed)
     leads = (
@@ -624,14 +633,19 @@ def campaign_bdpd(
         for k in range(passes):
             lead = None if leads is None else int(leads[state, k])
             acc, st = responses.at(y0 + offsets[state, k], lead)
-            if snr is not None:
-                sigma = np.array(
-                    [noise_std(acc[0], snr_db=snr), noise_std(acc[1], snr_db=snr)]
-                )
+            if snr is not None:  # each channel its own sigma from its own rms
+                sigma = np.array([noise_std(a, snr_db=snr) for a in acc])
                 acc = acc + sigma[:, None] * noise_rng.standard_normal(acc.shape)
             acc_sum = acc_sum + acc
             state_sum = state_sum + st
         acc_mean, st_mean = acc_sum / passes, state_sum / passes
+        if multi:
+            aps.append(
+                _axle_profiles(
+                    s, model, healthy.vehicle, acc_mean, st_mean, responses, state
+                )
+            )
+            continue
         ap = apparent_profile(
             acc_mean[0],
             acc_mean[1],
@@ -644,6 +658,18 @@ def campaign_bdpd(
         )
         aps.append(ap)
     cross = healthy.cross
+    if multi:  # the axle-averaged BDPD: each AP on the same bridge positions
+        grid = np.linspace(0.0, cross.bridge.length, GRID_POINTS)
+        x1 = cross.x[:, 0]
+        offsets = aps[0].offsets
+        return np.mean(
+            [
+                np.interp(grid, x1 - off, aps[1].profiles[:, c])
+                - np.interp(grid, x1 - off, aps[0].profiles[:, c])
+                for c, off in enumerate(offsets)
+            ],
+            axis=0,
+        )
     x = cross.x
     if s["inversion"]["drift_removal"] == "approach":
         t = cross.dt * np.arange(x.size)
@@ -651,6 +677,29 @@ def campaign_bdpd(
         aps[1], _ = remove_drift(t, aps[1], aps[0], fit=fit)
     grid = np.linspace(0.0, cross.bridge.length, GRID_POINTS)
     return np.interp(grid, x, aps[1]) - np.interp(grid, x, aps[0])
+
+
+def _axle_profiles(s, model, vehicle, acc, st, responses, state: int):
+    """The apparent profiles (:func:`bdpd.inversion.apparent_profiles`) of a
+    multi-axle campaign state's averaged sensor readings ``acc`` (sensors x steps)
+    and initial state ``st`` (displacements, velocities, contact rates)."""
+    from bdpd.inversion import apparent_profiles
+    from bdpd.scenario import inversion_initial_conditions
+    from bdpd.vbi import VehicleState
+
+    lin = as_linear(vehicle)
+    n = lin.dofs
+    return apparent_profiles(
+        dict(zip(lin.sensors, acc, strict=True)),
+        vehicle=model,
+        dt=responses.cross.dt,
+        initial_conditions=inversion_initial_conditions(
+            s, ("baseline", "monitoring")[state]
+        ),
+        true_state=VehicleState(
+            displacement=st[:n], velocity=st[n : 2 * n], contact_rate=st[2 * n :]
+        ),
+    )
 
 
 __all__ = [

@@ -186,6 +186,42 @@ def test_no_uncertainty_detects_everything_without_false_alarms():
     assert np.max(np.abs(ds.depth_error.values)) < 0.01
 
 
+@pytest.mark.parametrize("model", ["half_car", "articulated_5axle"])
+def test_multi_axle_campaigns_use_the_axle_averaged_bdpd(model):
+    """Issue 14 item 5: a multi-axle truck's campaign inverts every sensor and
+    averages the BDPDs of its apparent profiles; without uncertainty every blind
+    detector finds every crack and never alarms on a healthy campaign."""
+    study = {
+        "design": "detection",
+        "depths": [0.0, 0.1, 0.3],
+        "pairs": 4,
+        "passes": [1, 2],
+        "scan": FEW,
+        "bootstrap": 10,
+        "uncertainty": {"truck_sd": 0.0, "wander_sigma": None},
+    }
+    smooth = {"bridge": SMALL["bridge"], "road": {"approach": 20.0, "class": "smooth"}}
+    s = {**smooth, "vehicle": {"model": model}}
+    samples, ds = run(study, s)
+    healthy = samples["damage.depth"].values == 0
+    assert np.all(samples.bdpd.values[healthy] == 0.0)
+    np.testing.assert_array_equal(ds.pod.values, 1.0)
+    np.testing.assert_array_equal(ds.false_alarm_rate.values, 0.0)
+    np.testing.assert_allclose(ds.position_error.values, 0.0, atol=1e-12)
+    # the campaign BDPD is the noise-free axle-averaged BDPD of the pair API
+    from bdpd.scenario import run_pair
+
+    pair = run_pair({**s, "damage": {"depth": 0.3}}, seed=0)
+    deep = samples["damage.depth"].values == 0.3
+    peak = np.max(np.abs(pair.bdpd_true))
+    tyre_damping = model == "articulated_5axle"  # first order in dt (bdpd.inversion)
+    np.testing.assert_allclose(
+        samples.bdpd.values[deep][0],
+        pair.bdpd,
+        atol=(2e-3 if tyre_damping else 1e-9) * peak,
+    )
+
+
 def test_blind_scan_detects_and_localises_a_crack_it_was_not_told_about():
     """True bridge 3 % softer than the nominal model the detectors use, crack at
     0.3 L (not 0.7 L): the scan still detects (POD rises with depth) and localises

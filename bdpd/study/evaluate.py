@@ -422,8 +422,8 @@ def campaign_evaluator(
         lagrange_weights,
         multiplier_nodes,
     )
+    from bdpd.scenario import axle_spacing, true_vehicle
     from bdpd.study.seeds import child_seed
-    from bdpd.vehicle import PROPERTY_NAMES, QuarterCar
 
     base = resolve(study_scenario(defaults, study))
     if base["bridge"]["model"] != "beam":
@@ -436,7 +436,8 @@ def campaign_evaluator(
         )
         for k in range(study.roads)
     ]
-    vehicle = QuarterCar(**{k: base["vehicle"][k] for k in PROPERTY_NAMES})
+    vehicle = true_vehicle(base)
+    spacing = axle_spacing(base)  # None: the quarter car
     unc = study.uncertainty
     nodes = (multiplier_nodes(unc.bridge_stiffness), multiplier_nodes(unc.bridge_mass))
     lead_in = base["road"]["lead_in"]
@@ -462,7 +463,9 @@ def campaign_evaluator(
             s["damage"]["at"] = at
             s["bridge"]["youngs_modulus"] *= stiffness  # the true bridge
             s["bridge"]["density"] *= mass
-            cross = cache.crossing(s, damaged=depth > 0, track=None)
+            cross = cache.crossing(
+                s, damaged=depth > 0, track=None, axle_spacing=spacing
+            )
             lead = None
             if lead_roads:
                 longer = {k: dict(v) for k, v in s.items()}

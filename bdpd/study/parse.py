@@ -251,14 +251,8 @@ def parse_distribution(where: str, spec: Any) -> Distribution:
 
 def _check_detection_scenario(where: str, s: Mapping) -> None:
     """What the detection design's campaigns (bdpd.detection) do not model is refused,
-    never ignored: other vehicles than the quarter car, positioning errors."""
-    v, m = s["vehicle"], s["measurement"]
-    if v["model"] != "quarter_car" or v["file"] is not None:
-        raise StudyError(
-            f"{where}: vehicle.model must be quarter_car (no vehicle.file) for a "
-            "detection design: its campaigns model the quarter car only (compare "
-            "vehicles with a cartesian study over vehicle.model)"
-        )
+    never ignored: positioning errors (measurement.chainage_*, registration)."""
+    m = s["measurement"]
     for key in ("chainage_error_sd", "chainage_scale_sd"):
         if m[key] != 0:
             raise StudyError(
