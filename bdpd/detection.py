@@ -48,7 +48,7 @@ import numpy as np
 
 from bdpd.inversion import apparent_profile
 from bdpd.noise import noise_std
-from bdpd.road import Carpet
+from bdpd.road import Carpet, SampledProfile
 from bdpd.scenario import GRID_POINTS, ModelCache, deck_width, resolve, run_pair
 from bdpd.transverse import DEFAULT_COVERAGE, laplace_scale
 from bdpd.truck_errors import sample_multipliers
@@ -95,6 +95,10 @@ class TrackResponses:
             from bdpd.road import SmoothProfile
 
             road = SmoothProfile() if self.carpet is None else _GridLine(self.carpet, j)
+            if self.carpet is not None and not isinstance(self.vehicle, QuarterCar):
+                # a sampled profile: the exact segment slopes of carpet.track(y), which
+                # tyre damping reads (dr/dt = v dr/dx), not a central difference
+                road = SampledProfile(self.carpet.x, self.carpet.z[j])
             res = simulate_pass(
                 self.cross, self.vehicle, road, solver=self.solver, tol=self.tol
             )

@@ -298,6 +298,31 @@ def test_track_responses_interpolate_exactly():
         np.testing.assert_allclose(state, direct.initial_state, atol=1e-15)
 
 
+@pytest.mark.parametrize("model", ["half_car", "articulated_5axle"])
+def test_multi_axle_track_responses_interpolate_exactly(model):
+    """Every sensor of a multi-axle pass at any y is the interpolation of the passes
+    along the carpet's grid lines (the passes are affine in the road)."""
+    from bdpd.scenario import axle_spacing, true_vehicle
+
+    s = resolve({**SMALL, "vehicle": {"model": model}})
+    carpet = scenario_carpet(s, seed=4)
+    cache = ModelCache()
+    cross = cache.crossing(s, damaged=False, track=None, axle_spacing=axle_spacing(s))
+    truck = true_vehicle(s)
+    tr = TrackResponses(cross, truck, carpet, "coupled", 0.01)
+    for y in (0.9, 1.4137):
+        acc, state = tr.at(y)
+        direct = simulate_pass(cross, truck, carpet.track(y))
+        ref = np.stack(list(direct.sensor_accelerations().values()))
+        assert np.max(np.abs(acc - ref)) <= 1e-9 * np.max(np.abs(ref))
+        st = direct.initial_state
+        np.testing.assert_allclose(
+            state,
+            np.concatenate([st.displacement, st.velocity, st.contact_rate]),
+            atol=1e-12,
+        )
+
+
 BAD_STUDIES = [
     ({"depths": [0.1, 0.2]}, "include 0"),
     ({"depths": [0.0, 0.3, 0.2]}, "increasing"),
