@@ -32,3 +32,24 @@ studies:
     road: {lead_in: 100.0}
     inversion: {initial_conditions: zero, drift_removal: approach}
     chunk_size: 200
+  # Issue 14: the articulated 5-axle truck (VBI-2D's values) against the quarter car in
+  # the same campaigns (README "Beyond the paper", vehicles): axle-averaged BDPD
+  det_quarter_car:                  # the names seed the studies: as run for the README
+    design: detection
+    depths: [0.0, 0.1, 0.2, 0.3]
+    pairs: 100
+    passes: [1, 4, 16]
+    detectors: [bdpd_peak, scan, mahalanobis]
+    uncertainty: {truck_sd: 0.1, wander_sigma: 0.25}
+    measurement: {snr_db: 60.0}
+    chunk_size: 400
+  det_truck:
+    design: detection
+    depths: [0.0, 0.1, 0.2, 0.3]
+    pairs: 100
+    passes: [1, 4, 16]
+    detectors: [bdpd_peak, scan, mahalanobis]
+    uncertainty: {truck_sd: 0.1, wander_sigma: 0.25}
+    measurement: {snr_db: 60.0}
+    vehicle: {model: articulated_5axle}
+    chunk_size: 400
