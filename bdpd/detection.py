@@ -621,7 +621,9 @@ def campaign_bdpd(
         mult = sample_multipliers(1, sd=uncertainty.truck_sd, seed=truck_seed)[0]
     else:
         mult = np.ones(len(PROPERTY_NAMES))
-    model = scaled_vehicle(healthy.vehicle, dict(zip(PROPERTY_NAMES, mult, strict=True)))
+    model = scaled_vehicle(
+        healthy.vehicle, dict(zip(PROPERTY_NAMES, mult, strict=True))
+    )
     multi = not isinstance(healthy.vehicle, QuarterCar)
     snr = s["measurement"]["snr_db"]
     noise_rng = np.random.default_rng(noise_seed)

@@ -3,6 +3,7 @@
 import csv
 import os
 import tempfile
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -11,12 +12,17 @@ import xarray as xr
 from bdpd import _checks
 
 
-def read_columns(path: str | os.PathLike, columns: tuple[str, ...]) -> list[np.ndarray]:
-    """Read named numeric columns from a CSV file with a header row.
+def read_table(
+    path: str | os.PathLike,
+    columns: Sequence[str],
+    optional: Sequence[str] = (),
+) -> dict[str, np.ndarray]:
+    """Named numeric columns of a CSV file with a header row, as float arrays.
 
-    The first column must be strictly increasing (positions). Raises ValueError naming
-    the file, the line and the problem for a missing file, a missing column, a
-    non-numeric or non-finite value, or non-monotonic positions.
+    Blank lines and lines starting with ``#`` are skipped; other columns are ignored;
+    an ``optional`` column absent from the header is absent from the result. Raises
+    ValueError naming the file (and the line and column) for a missing file, an empty
+    file, a missing column, a malformed row, fewer than two data rows, or a NaN/inf.
     """
     path = Path(path)
     if not path.is_file():
@@ -35,7 +41,8 @@ def read_columns(path: str | os.PathLike, columns: tuple[str, ...]) -> list[np.n
                 f"{path}: missing column(s) {', '.join(missing)}; "
                 f"expected header {','.join(columns)}, got {','.join(header)}"
             )
-        idx = [header.index(c) for c in columns]
+        want = [*columns, *(c for c in optional if c in header)]
+        idx = [header.index(c) for c in want]
         rows = []
         for line, row in enumerate(reader, start=2):
             try:
@@ -47,14 +54,25 @@ def read_columns(path: str | os.PathLike, columns: tuple[str, ...]) -> list[np.n
     if len(rows) < 2:
         raise ValueError(f"{path}: needs at least two data rows, got {len(rows)}")
     data = np.array(rows)
-    if not np.all(np.isfinite(data)):
-        line = int(np.flatnonzero(~np.all(np.isfinite(data), axis=1))[0]) + 2
-        raise ValueError(f"{path}, line {line}: NaN or inf value")
+    for j, name in enumerate(want):
+        bad = np.flatnonzero(~np.isfinite(data[:, j]))
+        if bad.size:
+            raise ValueError(
+                f"{path}, line {int(bad[0]) + 2}: column {name} is NaN or inf"
+            )
+    return {name: data[:, j] for j, name in enumerate(want)}
+
+
+def read_columns(path: str | os.PathLike, columns: tuple[str, ...]) -> list[np.ndarray]:
+    """Read named numeric columns from a CSV file with a header row
+    (:func:`read_table`); the first column must be strictly increasing (positions).
+    """
+    table = read_table(path, columns)
     try:
-        _checks.increasing(columns[0], data[:, 0])
+        _checks.increasing(columns[0], table[columns[0]])
     except ValueError as err:
-        raise ValueError(f"{path}: {err}") from None
-    return [data[:, j] for j in range(len(columns))]
+        raise ValueError(f"{Path(path)}: {err}") from None
+    return [table[c] for c in columns]
 
 
 def write_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> Path:

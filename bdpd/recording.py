@@ -34,7 +34,6 @@ the bridge) shifts it to ``x`` from the bridge start, negative on the approach, 
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 import hashlib
 import math
@@ -48,6 +47,7 @@ import scipy.signal
 
 from bdpd import _checks
 from bdpd.inversion import apparent_profile, apparent_profiles
+from bdpd.io import read_table
 from bdpd.vehicle import QuarterCar, as_linear
 
 STANDARD_GRAVITY = 9.80665
@@ -182,44 +182,6 @@ def _check_time(path, t: np.ndarray, *, jitter: float) -> float:
     return float((t[-1] - t[0]) / (t.size - 1))
 
 
-def _read_csv(path: Path, columns: list[str], optional: list[str]) -> dict:
-    """Named columns of a CSV pass file as float arrays (missing optional: absent)."""
-    with path.open(newline="") as fh:
-        reader = csv.reader(
-            row for row in fh if row.strip() and not row.startswith("#")
-        )
-        try:
-            header = [h.strip() for h in next(reader)]
-        except StopIteration:
-            raise ValueError(f"{path}: empty file, expected a header row") from None
-        missing = [c for c in columns if c not in header]
-        if missing:
-            raise ValueError(
-                f"{path}: missing column(s) {', '.join(missing)} "
-                f"(header: {','.join(header)})"
-            )
-        want = columns + [c for c in optional if c in header]
-        idx = [header.index(c) for c in want]
-        rows = []
-        for line, row in enumerate(reader, start=2):
-            try:
-                rows.append([float(row[i]) for i in idx])
-            except (ValueError, IndexError):
-                raise ValueError(
-                    f"{path}, line {line}: malformed row {row!r}"
-                ) from None
-    if len(rows) < 2:
-        raise ValueError(f"{path}: needs at least two data rows, got {len(rows)}")
-    data = np.array(rows)
-    for j, name in enumerate(want):
-        bad = np.flatnonzero(~np.isfinite(data[:, j]))
-        if bad.size:
-            raise ValueError(
-                f"{path}, line {int(bad[0]) + 2}: column {name} is NaN or inf"
-            )
-    return {name: data[:, j] for j, name in enumerate(want)}
-
-
 def _check_convention(path, name, mean, *, units, gravity_included, gravity) -> None:
     """Warn when a channel's mean reading contradicts the declared convention."""
     g_unit = STANDARD_GRAVITY if units == "g" else 1.0
@@ -343,7 +305,7 @@ def _read_csv_pass(path, *, vehicle, units, gravity_included, gravity, jitter):
             f"(signals.gravity_included: true or false), got {gravity_included!r}"
         )
     cols = sensor_columns(vehicle)
-    data = _read_csv(path, ["time_s", *cols], ["position_m", "speed_mps"])
+    data = read_table(path, ["time_s", *cols], ["position_m", "speed_mps"])
     t = data["time_s"]
     dt = _check_time(path, t, jitter=jitter)
     scale = STANDARD_GRAVITY if units == "g" else 1.0
