@@ -1044,6 +1044,18 @@ def remove_pair_drift(s: Mapping, monitoring: MeasuredPass, baseline: MeasuredPa
     return corrected
 
 
+def wheel_on_carpet(s: Mapping, which: str, carpet: Carpet | None) -> float:
+    """The ``which`` pass's transverse wheel position [m] (:func:`wheel_position`),
+    refused (naming ``wander.<which>``) when it is off the given carpet."""
+    y = wheel_position(s, which)
+    if carpet is not None and not carpet.y[0] <= y <= carpet.y[-1]:
+        raise ValueError(
+            f"wander.{which}: the wheel at y = {y:g} m is off the given carpet "
+            f"[{carpet.y[0]:g}, {carpet.y[-1]:g}] m"
+        )
+    return y
+
+
 def scenario_pass(
     s: Mapping,
     *,
@@ -1067,12 +1079,7 @@ def scenario_pass(
     """
     if vehicle is None or inversion_vehicle is None:
         vehicle, inversion_vehicle = vehicles(s)
-    y = wheel_position(s, which)
-    if carpet is not None and not carpet.y[0] <= y <= carpet.y[-1]:
-        raise ValueError(
-            f"wander.{which}: the wheel at y = {y:g} m is off the given carpet "
-            f"[{carpet.y[0]:g}, {carpet.y[-1]:g}] m"
-        )
+    y = wheel_on_carpet(s, which, carpet)
     if s["road"]["lead_in"] > 0:
         res = lead_in_forward(
             s,
@@ -1356,12 +1363,7 @@ def run_pairs(
                 ("baseline", False, noise_b),
                 ("monitoring", True, noise_m),
             ):
-                y = wheel_position(s, which)
-                if c is not None and not c.y[0] <= y <= c.y[-1]:
-                    raise ValueError(
-                        f"wander.{which}: the wheel at y = {y:g} m is off the given "
-                        f"carpet [{c.y[0]:g}, {c.y[-1]:g}] m"
-                    )
+                y = wheel_on_carpet(s, which, c)
                 path = cache.path(s, damaged=damaged, y=y)
                 road = (
                     np.zeros(path.steps) if c is None else c.track(y).elevation(path.x)
