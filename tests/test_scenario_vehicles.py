@@ -204,8 +204,8 @@ def test_positioning_errors_are_refused_for_multi_axle_vehicles(measurement):
 @pytest.mark.parametrize(
     "section, match",
     [
-        ({"vehicle": {"model": "half_car"}}, "vehicle.model must be quarter_car"),
         ({"measurement": {"chainage_error_sd": 1.0}}, "chainage_error_sd must be 0"),
+        ({"measurement": {"registration": "approach"}}, "registration must be none"),
     ],
 )
 def test_detection_design_refuses_what_its_campaigns_do_not_model(section, match):
