@@ -1288,22 +1288,16 @@ def contact_bdpd(
 
 def batchable(s: Mapping) -> bool:
     """Whether :func:`run_pairs` batches the passes of scenario ``s`` (the coupled
-    solver, without positioning errors, registration, lead-in roads, initial-state
-    errors or drift removal; and a quarter car); other scenarios run
-    :func:`pair_by_passes`."""
-    m, inv = s["measurement"], s["inversion"]
+    solver, without positioning errors, registration, lead-in roads or drift removal;
+    and a quarter car); other scenarios run :func:`pair_by_passes`."""
+    m = s["measurement"]
     return (
         s["solver"]["method"] == "coupled"
         and m["chainage_error_sd"] == 0
         and m["chainage_scale_sd"] == 0
         and m["registration"] == "none"
         and s["road"]["lead_in"] == 0
-        and inv["drift_removal"] == "none"
-        and all(
-            inv[f"{which}_{kind}_error"] == 0
-            for which in ("baseline", "monitoring")
-            for kind in ("displacement", "velocity")
-        )
+        and s["inversion"]["drift_removal"] == "none"
     )
 
 
@@ -1407,7 +1401,9 @@ def _pair_result(s: Mapping, model: QuarterCar, two: list) -> PairResult:
     of :func:`run_pair`, stage by stage)."""
     grid = np.linspace(0.0, bridge_length(s), GRID_POINTS)
     aps, truths, lost = [], [], False
-    for (batch, row), noise_seed, _ in two:
+    for which, ((batch, row), noise_seed, _) in zip(
+        ("baseline", "monitoring"), two, strict=True
+    ):
         forces = batch.contact_force(row)
         if not np.all(np.isfinite(batch.states[:, row])):
             raise ArithmeticError("the forward pass is not finite")
@@ -1421,7 +1417,7 @@ def _pair_result(s: Mapping, model: QuarterCar, two: list) -> PairResult:
             acc[1],
             vehicle=model,
             dt=s["measurement"]["dt"],
-            initial_conditions=s["inversion"]["initial_conditions"],
+            initial_conditions=inversion_initial_conditions(s, which),
             true_state=batch.initial_state(row),
         )
         aps.append((batch.x, ap))

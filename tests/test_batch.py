@@ -99,6 +99,8 @@ def _rows(kind: str, n: int) -> list[dict]:
             s["inversion"] = {"tyre_stiffness": float(rng.normal(1, 0.1))}
             s["measurement"] = {"snr_db": float(rng.uniform(40, 80))}
             s["wander"] = {"baseline": float(rng.normal(0, 0.25))}
+            s["inversion"]["monitoring_velocity_error"] = float(rng.normal(0, 0.05))
+            s["inversion"]["baseline_displacement_error"] = float(rng.normal(0, 5e-3))
         rows.append(s)
     return rows
 
