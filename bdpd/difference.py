@@ -90,6 +90,36 @@ def bdpd(
     )
 
 
+def contact_bdpd(
+    baseline_x: np.ndarray,
+    baseline_ap: np.ndarray,
+    monitoring_x: np.ndarray,
+    monitoring_ap: np.ndarray,
+    offsets: np.ndarray,
+    *,
+    grid: np.ndarray,
+) -> np.ndarray:
+    """BDPD (C, G) [m] of each of the C apparent profiles of a multi-axle pair, all
+    on the same bridge positions ``grid``.
+
+    ``*_x`` (N,) are the first axle's positions [m]; ``*_ap`` (N, C) the profiles,
+    profile c lying ``offsets[c]`` metres behind the first axle, so each is shifted by
+    its own offset before the difference (:func:`bdpd`, paper Eq. 10 per contact).
+    """
+    return np.array(
+        [
+            bdpd(
+                baseline_x - off,
+                baseline_ap[:, c],
+                monitoring_x - off,
+                monitoring_ap[:, c],
+                grid=grid,
+            )
+            for c, off in enumerate(offsets)
+        ]
+    )
+
+
 def indicators(
     grid: np.ndarray, difference: np.ndarray, *, damage_at: float | None
 ) -> dict[str, float]:

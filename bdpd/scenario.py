@@ -42,6 +42,7 @@ import numpy as np
 from bdpd import parameters
 from bdpd.beam import table2_section
 from bdpd.difference import INDICATORS, bdpd, indicators
+from bdpd.difference import contact_bdpd as _contact_bdpd
 from bdpd.inversion import apparent_profile
 from bdpd.measurement import MeasuredPass, measure_pass
 from bdpd.modal import BridgeFE, ModalBridge, modal_bridge
@@ -1277,13 +1278,10 @@ def contact_bdpd(
     xb, xm = baseline.forward.x[:, 0], monitoring.forward.x[:, 0]
     wb = baseline.forward.bridge_displacement @ pb.weights.T
     wm = monitoring.forward.bridge_displacement @ pm.weights.T
-    diffs, trues = [], []
-    for c, off in enumerate(pb.offsets):
-        diffs.append(
-            bdpd(xb - off, baseline.ap[:, c], xm - off, monitoring.ap[:, c], grid=grid)
-        )
-        trues.append(bdpd(xb - off, wb[:, c], xm - off, wm[:, c], grid=grid))
-    return np.array(diffs), np.array(trues)
+    return (
+        _contact_bdpd(xb, baseline.ap, xm, monitoring.ap, pb.offsets, grid=grid),
+        _contact_bdpd(xb, wb, xm, wm, pb.offsets, grid=grid),
+    )
 
 
 def batchable(s: Mapping) -> bool:

@@ -17,7 +17,7 @@ from bdpd.cli.inputs import (
 )
 from bdpd.cli.options import UsageError
 from bdpd.dataset import axle_bdpd_dataset, bdpd_dataset
-from bdpd.difference import bdpd, common_grid, indicators
+from bdpd.difference import bdpd, common_grid, contact_bdpd, indicators
 from bdpd.io import write_netcdf
 from bdpd.simulation import (
     measure,
@@ -168,27 +168,22 @@ def _axle_diff(args, base: xr.Dataset, mon: xr.Dataset, grid: np.ndarray) -> int
             return ds.ap_weight.values
         return np.eye(ds.sizes["axle"])
 
-    diffs, trues = [], []
-    for c, off in enumerate(offsets):
-        diffs.append(
-            bdpd(
-                base.x.values - off,
-                base.apparent_profile.values[:, c],
-                mon.x.values - off,
-                mon.apparent_profile.values[:, c],
-                grid=grid,
-            )
-        )
-        trues.append(
-            bdpd(
-                base.x.values - off,
-                base.bridge_displacement.values @ weights(base)[c],
-                mon.x.values - off,
-                mon.bridge_displacement.values @ weights(mon)[c],
-                grid=grid,
-            )
-        )
-    diffs, trues = np.array(diffs), np.array(trues)
+    diffs = contact_bdpd(
+        base.x.values,
+        base.apparent_profile.values,
+        mon.x.values,
+        mon.apparent_profile.values,
+        offsets,
+        grid=grid,
+    )
+    trues = contact_bdpd(
+        base.x.values,
+        base.bridge_displacement.values @ weights(base).T,
+        mon.x.values,
+        mon.bridge_displacement.values @ weights(mon).T,
+        offsets,
+        grid=grid,
+    )
     mean = diffs.mean(axis=0)
     at = float(mon.attrs.get("damage_position", np.nan))
     at = at if np.isfinite(at) else None
