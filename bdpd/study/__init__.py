@@ -10,49 +10,57 @@ statistics). All randomness comes from named streams of the root seed
 (:mod:`bdpd.study.seeds`); variable metadata from one helper (:mod:`bdpd.study.cf`).
 """
 
-from bdpd.study.analysis.detection import detection_dataset
-from bdpd.study.analysis.sobol import sobol_indices
-from bdpd.study.analysis.summary import summary
-from bdpd.study.design import design_table, inverse_cdf
-from bdpd.study.evaluate import (
-    carpet_scenario,
-    evaluate_detection_rows,
-    evaluate_rows,
-    ishigami,
-    study_carpet,
-)
-from bdpd.study.gather import check_finite, gather, open_dataset
-from bdpd.study.parse import (
-    as_study,
-    factor_names,
-    merge_scenario,
-    n_chunks,
-    n_evaluations,
-    parse_study,
-    study_scenario,
-    validate_study,
-)
-from bdpd.study.seeds import Stream, pair_seed, stream_seed, study_seed
-from bdpd.study.spec import (
-    DESIGNS,
-    DISTRIBUTIONS,
-    MODELS,
-    CartesianStudy,
-    DetectionStudy,
-    Distribution,
-    MonteCarloStudy,
-    SobolStudy,
-    Study,
-    StudyError,
-)
+from __future__ import annotations
+
+import importlib
+
+_WHERE = {
+    "CartesianStudy": "bdpd.study.spec",
+    "DESIGNS": "bdpd.study.spec",
+    "DISTRIBUTIONS": "bdpd.study.spec",
+    "DetectionStudy": "bdpd.study.spec",
+    "Distribution": "bdpd.study.spec",
+    "MODELS": "bdpd.study.spec",
+    "MonteCarloStudy": "bdpd.study.spec",
+    "SobolStudy": "bdpd.study.spec",
+    "Stream": "bdpd.study.seeds",
+    "Study": "bdpd.study.spec",
+    "StudyError": "bdpd.study.spec",
+    "as_study": "bdpd.study.parse",
+    "carpet_scenario": "bdpd.study.evaluate",
+    "check_finite": "bdpd.study.gather",
+    "design_table": "bdpd.study.design",
+    "detection_dataset": "bdpd.study.analysis.detection",
+    "evaluate_detection_rows": "bdpd.study.evaluate",
+    "evaluate_rows": "bdpd.study.evaluate",
+    "factor_names": "bdpd.study.parse",
+    "gather": "bdpd.study.gather",
+    "inverse_cdf": "bdpd.study.design",
+    "ishigami": "bdpd.study.evaluate",
+    "merge_scenario": "bdpd.study.parse",
+    "n_chunks": "bdpd.study.parse",
+    "n_evaluations": "bdpd.study.parse",
+    "open_dataset": "bdpd.study.gather",
+    "pair_seed": "bdpd.study.seeds",
+    "parse_study": "bdpd.study.parse",
+    "sobol_indices": "bdpd.study.analysis.sobol",
+    "stream_seed": "bdpd.study.seeds",
+    "study_carpet": "bdpd.study.evaluate",
+    "study_scenario": "bdpd.study.parse",
+    "study_seed": "bdpd.study.seeds",
+    "summary": "bdpd.study.analysis.summary",
+    "validate_study": "bdpd.study.parse",
+}
+"""Where each public name lives: imported on first use (PEP 562), so that a job
+that only gathers or plots does not import the simulation core (~0.7 s per job)."""
 
 __all__ = [
+    "CartesianStudy",
     "DESIGNS",
     "DISTRIBUTIONS",
-    "MODELS",
-    "CartesianStudy",
     "DetectionStudy",
     "Distribution",
+    "MODELS",
     "MonteCarloStudy",
     "SobolStudy",
     "Stream",
@@ -83,3 +91,15 @@ __all__ = [
     "summary",
     "validate_study",
 ]
+
+
+def __getattr__(name: str):
+    if name not in _WHERE:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(_WHERE[name]), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_WHERE})

@@ -1,7 +1,33 @@
-"""Analyses of gathered study samples: Sobol indices, per-level summaries, detection."""
+"""Analyses of gathered study samples: Sobol indices, per-level summaries, detection.
 
-from bdpd.study.analysis.detection import detection_dataset
-from bdpd.study.analysis.sobol import sobol_indices
-from bdpd.study.analysis.summary import summary
+Each analysis is imported on first use (PEP 562): a Sobol or summary job does not
+import the detection statistics and the simulation core they need.
+"""
 
-__all__ = ["detection_dataset", "sobol_indices", "summary"]
+from __future__ import annotations
+
+import importlib
+
+_WHERE = {
+    "detection_dataset": "bdpd.study.analysis.detection",
+    "sobol_indices": "bdpd.study.analysis.sobol",
+    "summary": "bdpd.study.analysis.summary",
+}
+
+__all__ = [
+    "detection_dataset",
+    "sobol_indices",
+    "summary",
+]
+
+
+def __getattr__(name: str):
+    if name not in _WHERE:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(_WHERE[name]), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_WHERE})
