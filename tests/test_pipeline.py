@@ -186,3 +186,35 @@ def test_every_plot_has_a_caption_and_a_drawing_function():
         assert callable(getattr(plots, plot.draw)), kind
         for figure in plot.figures:
             assert (REPO / "workflow" / "report" / f"{figure.stem}.rst").is_file()
+
+
+def test_detection_analysis_costs_its_crack_signatures():
+    """The detection job's runtime counts the signatures the analysis computes: the
+    scan's bank (every candidate position at every sizing depth) and the oracle's."""
+    from bdpd.detection import template_bank
+    from bdpd.scenario import ModelCache, resolve
+    from bdpd.study.analysis.detection import SIZING_DEPTHS
+
+    def study(**kw):
+        spec = {"design": "detection", "pairs": 4, "passes": [1], **kw}
+        return parse_study("d", spec, DEFAULTS)
+
+    scan = study(detectors=["scan"], scan={"positions": 2})
+    bank = template_bank(
+        resolve(DEFAULTS),
+        scan.scan.grid(),
+        depth=scan.signature_depth,
+        sizing_depths=SIZING_DEPTHS,
+        cache=ModelCache(),
+    )
+    built = bank.sizing_curves[:, 1:].shape[:2]  # (positions, sizing depths)
+    assert resources.template_signatures(scan) == built[0] * built[1] == 2 * 9
+    oracle = study(detectors=["scan", "oracle_matched"], scan={"positions": 2})
+    assert resources.template_signatures(oracle) == 2 * 9 + 1
+    spread = study(
+        detectors=["oracle_matched"], damage_at={"low": 0.2, "high": 0.8}
+    )  # one signature per candidate position (31) and per true position (25)
+    assert resources.template_signatures(spread) == 31 + 25
+    plate = {"bridge": {"model": "plate", "span": 10.0}}  # a bridge costs seconds
+    peak = study(detectors=["bdpd_peak"], scan={"positions": 2})
+    assert resources.post_runtime(scan, plate) > resources.post_runtime(peak, plate)

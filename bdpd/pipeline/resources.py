@@ -15,8 +15,16 @@ from collections.abc import Callable, Mapping
 from typing import NamedTuple
 
 from bdpd.scenario import CROSSING_KEYS, GRID_POINTS, resolve
+from bdpd.study.analysis.detection import SIZING_DEPTHS
 from bdpd.study.parse import as_study, study_scenario
-from bdpd.study.spec import CartesianStudy, DetectionStudy, SobolStudy, Study, StudyLike
+from bdpd.study.spec import (
+    DAMAGE_AT_STEP,
+    CartesianStudy,
+    DetectionStudy,
+    SobolStudy,
+    Study,
+    StudyLike,
+)
 
 JOB_START_S = 20.0
 """Start-up of a job [s]: Python, Snakemake and bdpd imports, reading the inputs."""
@@ -100,11 +108,22 @@ def crossings_rebuilt(study: Study, model: str) -> int:
     return 2
 
 
-def evaluation_cost(study: StudyLike, defaults: Mapping) -> EvaluationCost:
-    """(setup [s], per row [s], peak memory [MB]) of one evaluation job of a study."""
-    study = as_study(study)
-    if study.model == "ishigami":
-        return EvaluationCost(JOB_START_S, ISHIGAMI_ROW_S, BASE_MB)
+class UnitCosts(NamedTuple):
+    """Costs of a study's costliest design point, on one core."""
+
+    pair_s: float
+    """One pair of passes, with the sampling of its wheel paths [s]."""
+    crossing_s: float
+    """Building one bridge [s]."""
+    crossing_mb: float
+    """Memory of one cached bridge crossing [MB]."""
+    steps: float
+    """Time steps of a pass."""
+
+
+def unit_costs(study: Study, defaults: Mapping) -> UnitCosts:
+    """Pair, bridge build and crossing memory at the study's costliest design point
+    (longest span and approach, slowest vehicle, finest time step and mesh)."""
     base = resolve(study_scenario(defaults, study))
     model = base["bridge"]["model"]
     span = extreme(study, base, "bridge.span", max)
@@ -122,18 +141,31 @@ def evaluation_cost(study: StudyLike, defaults: Mapping) -> EvaluationCost:
         crossing_s = CROSSING_S["plate"] * size
         crossing_mb = PLATE_CROSSING_MB * size * max(1.0, steps / REF_STEPS)
         path_s = 2 * PLATE_PATH_S * size / 0.2 * on_bridge / 400
-    pair_s = PAIR_S * steps / REF_STEPS + path_s
+    return UnitCosts(
+        PAIR_S * steps / REF_STEPS + path_s, crossing_s, crossing_mb, steps
+    )
+
+
+def evaluation_cost(study: StudyLike, defaults: Mapping) -> EvaluationCost:
+    """(setup [s], per row [s], peak memory [MB]) of one evaluation job of a study."""
+    study = as_study(study)
+    if study.model == "ishigami":
+        return EvaluationCost(JOB_START_S, ISHIGAMI_ROW_S, BASE_MB)
+    unit = unit_costs(study, defaults)
     if isinstance(study, DetectionStudy):
         # crossings for each depth and the signature, then campaigns of passes
-        setup = (len(study.depths) + 2) * crossing_s
-        per_row = DETECTION_PASS_FRACTION * pair_s * max(study.passes)
+        setup = (len(study.depths) + 2) * unit.crossing_s
+        per_row = DETECTION_PASS_FRACTION * unit.pair_s * max(study.passes)
     else:
-        setup = 2 * crossing_s
-        per_row = pair_s + crossings_rebuilt(study, model) * crossing_s
+        model = resolve(study_scenario(defaults, study))["bridge"]["model"]
+        setup = 2 * unit.crossing_s
+        per_row = unit.pair_s + crossings_rebuilt(study, model) * unit.crossing_s
     return EvaluationCost(
         JOB_START_S + setup,
         per_row,
-        BASE_MB + BATCH_MB * steps / REF_STEPS + CACHED_CROSSINGS * crossing_mb,
+        BASE_MB
+        + BATCH_MB * unit.steps / REF_STEPS
+        + CACHED_CROSSINGS * unit.crossing_mb,
     )
 
 
@@ -164,13 +196,34 @@ def dataset_mb(study: StudyLike) -> float:
     return as_study(study).n_evaluations() * (2 * GRID_POINTS + 32) * 8 / 1e6
 
 
-def post_runtime(study: StudyLike) -> int:
+def template_signatures(study: DetectionStudy) -> int:
+    """Noise-free crack signatures a detection analysis computes: the scan's bank
+    (each candidate position at each sizing depth, :data:`SIZING_DEPTHS`) and the
+    oracle's (each true crack position)."""
+    depths = 1
+    if "scan" in study.detectors:
+        depths = len(SIZING_DEPTHS) + (study.signature_depth not in SIZING_DEPTHS)
+    bank = study.scan.positions * depths
+    if "oracle_matched" not in study.detectors:
+        return bank
+    if isinstance(study.damage_at, tuple):
+        low, high = study.damage_at
+        return bank + math.floor((high - low) / DAMAGE_AT_STEP + 1e-9) + 1
+    return bank + 1
+
+
+def post_runtime(study: StudyLike, defaults: Mapping | None = None) -> int:
     """Minutes for gathering, analysing or plotting one study (grows with its rows;
-    a Sobol bootstrap resamples each output num_resamples times per base size)."""
+    a Sobol bootstrap resamples each output num_resamples times per base size; a
+    detection analysis adds its crack signatures, each a damaged bridge and a
+    noise-free pair, :func:`template_signatures`, costed on ``defaults``' bridge)."""
     study = as_study(study)
     rows = study.n_evaluations()
     resamples = study.num_resamples if isinstance(study, SobolStudy) else 0
     work = rows * GATHER_ROW_S + rows * resamples * RESAMPLE_ROW_S
+    if isinstance(study, DetectionStudy):
+        unit = unit_costs(study, defaults or {})
+        work += template_signatures(study) * (unit.pair_s + unit.crossing_s)
     return minutes(JOB_START_S + work)
 
 

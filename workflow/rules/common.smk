@@ -101,7 +101,7 @@ def evaluate_mem_mb(wildcards):
 
 
 def post_runtime(wildcards):
-    return resources.post_runtime(SPECS[wildcards.study])
+    return resources.post_runtime(SPECS[wildcards.study], config["defaults"])
 
 
 def post_mem_mb(wildcards):
