@@ -7,13 +7,16 @@ directory and reports
 * evaluations (pairs of passes / campaigns) per second per core inside ``bdpd``, from
   each evaluation job's log (rows / time between its first and last row),
 * the share of the evaluation jobs' wall time (Snakemake ``benchmark:`` files) spent
-  outside ``bdpd``: interpreter start, imports, Snakemake's script set-up, I/O.
+  outside ``bdpd``: interpreter start, imports, Snakemake's script set-up, I/O,
+* the jobs and their summed wall seconds per rule (from the Snakemake log), and the
+  load average at the end (the machine may be shared).
 
 Usage: ``python benchmarks/bench_workflow.py [--configfile config/config.yaml] [-j 2]``.
 """
 
 import argparse
 import csv
+import datetime
 import json
 import os
 import platform
@@ -75,6 +78,7 @@ def main() -> None:
         if bench.is_file():
             with bench.open() as fh:
                 job_wall += float(next(csv.DictReader(fh, delimiter="\t"))["s"])
+    per_rule = job_seconds_per_rule(workdir)
     result = {
         "config": args.configfile,
         "wall_s": round(wall, 1),
@@ -88,10 +92,38 @@ def main() -> None:
         "per_study_evaluations_per_s_per_core": {
             k: round(v[0] / v[1], 1) for k, v in per_study.items()
         },
+        "job_seconds_per_rule": per_rule,
+        "load_average_1min_at_end": round(os.getloadavg()[0], 2),
         "machine": f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}",
         "workdir": str(workdir),
     }
     print(json.dumps(result, indent=2))
+
+
+def job_seconds_per_rule(workdir: Path) -> dict[str, list]:
+    """[jobs, summed wall seconds] per rule, from the run's Snakemake log (job start
+    and "Finished jobid" timestamps, 1 s resolution): where the run's time goes."""
+    logs = sorted((workdir / ".snakemake" / "log").glob("*.snakemake.log"))
+    if not logs:
+        return {}
+    stamp = re.compile(r"^\[(\w{3} \w{3} +\d+ [\d:]+ \d{4})\]")
+    started: dict[str, tuple[datetime.datetime, str]] = {}
+    now = rule = None
+    out: dict[str, list] = {}
+    for line in logs[-1].read_text().splitlines():
+        if m := stamp.match(line):
+            now = datetime.datetime.strptime(m.group(1), "%a %b %d %H:%M:%S %Y")
+        elif m := re.match(r"(?:local)?rule (\w+):", line):
+            rule = m.group(1)
+        elif m := re.match(r"\s+jobid: (\d+)", line):
+            started[m.group(1)] = (now, rule)
+        elif m := re.search(r"Finished jobid: (\d+)", line):
+            t0, name = started.pop(m.group(1), (None, None))
+            if t0 is not None:
+                entry = out.setdefault(name, [0, 0.0])
+                entry[0] += 1
+                entry[1] += (now - t0).total_seconds()
+    return dict(sorted(out.items(), key=lambda kv: -kv[1][1]))
 
 
 if __name__ == "__main__":
