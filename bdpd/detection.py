@@ -254,8 +254,9 @@ def nominal_bdpd(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Noise-free BDPD [m] of a crack at ``at`` (fraction of the span) and ``depth``.
 
-    On the scenario's bridge, a smooth road, the exact truck, true initial conditions
-    and no wander: the signature of the crack (the BDPD a perfect measurement gives).
+    On the scenario's bridge, a smooth road, the exact truck, true initial conditions,
+    no wander and exact positions: the signature of the crack (the BDPD a perfect
+    measurement gives).
     Returns the grid [m] and the BDPD on it.
     """
     s = resolve(
@@ -263,7 +264,13 @@ def nominal_bdpd(
             **{k: dict(v) for k, v in scenario.items()},
             "road": {**scenario.get("road", {}), "class": "smooth"},
             "damage": {**scenario.get("damage", {}), "depth": depth, "at": at},
-            "measurement": {**scenario.get("measurement", {}), "snr_db": None},
+            "measurement": {
+                **scenario.get("measurement", {}),
+                "snr_db": None,
+                "chainage_error_sd": 0.0,
+                "chainage_scale_sd": 0.0,
+                "registration": "none",
+            },
             "inversion": {k: 1.0 for k in PROPERTY_NAMES}
             | {"initial_conditions": "true"},
             "wander": {"baseline": 0.0, "monitoring": 0.0},
@@ -584,6 +591,78 @@ class BridgeMixture:
         return acc, st
 
 
+@dataclass(frozen=True)
+class Campaign:
+    """One simulated campaign: its BDPD and, with positioning errors, the passes'
+    positions.
+
+    Attributes
+    ----------
+    bdpd : ndarray (G,)
+        BDPD [m] on the common grid (0 to L).
+    chainage : ndarray (2, state, pass) or None
+        TRUE positioning errors (offset e [m], scale error k [-]) of every pass:
+        declared position = e + (1 + k) x (None without positioning errors).
+    registrations : tuple of tuple of Registration, or None
+        Registration of every pass (state, pass) onto the reference pass (the first
+        healthy pass, whose own is the identity); None without
+        ``measurement.registration``.
+    """
+
+    bdpd: np.ndarray
+    chainage: np.ndarray | None = None
+    registrations: tuple | None = None
+
+    def dropped(self) -> np.ndarray:
+        """Passes of each state left out of its average because their registration
+        was ambiguous (flagged), shape (2,)."""
+        if self.registrations is None:
+            return np.zeros(2, dtype=int)
+        return np.array([sum(r.flagged for r in regs) for regs in self.registrations])
+
+
+def positioning(s: Mapping) -> bool:
+    """Whether scenario ``s`` draws positioning errors along the road or registers
+    the passes (``measurement.chainage_error_sd``/``chainage_scale_sd`` > 0 or
+    ``measurement.registration`` not ``none``)."""
+    m = s["measurement"]
+    return (
+        m["chainage_error_sd"] > 0
+        or m["chainage_scale_sd"] > 0
+        or m["registration"] != "none"
+    )
+
+
+CHAINAGE_CHILD = 5
+"""Child of a campaign's seed its positioning errors are drawn from (0-2: wander,
+truck, noise; 3: the true bridge; 4: the lead-in roads): the last, so that every
+other stream keeps its values."""
+
+
+def campaign_chainage_errors(
+    s: Mapping, passes: int, *, seed: np.random.SeedSequence
+) -> np.ndarray:
+    """Positioning errors of a campaign's passes, (2, state, pass).
+
+    ``[0]``: offsets e [m] ~ N(0, ``measurement.chainage_error_sd``), ``[1]``: scale
+    errors k [-] ~ N(0, ``measurement.chainage_scale_sd``) of the declared positions
+    ``e + (1 + k) x``, one per pass of each state; from the two children of child
+    :data:`CHAINAGE_CHILD` of the campaign's ``seed`` (stateless: independent of how
+    many children were spawned before).
+    """
+    m = s["measurement"]
+    ss = np.random.SeedSequence(
+        seed.entropy, spawn_key=(*seed.spawn_key, CHAINAGE_CHILD)
+    )
+    out = np.zeros((2, 2, passes))
+    for j, (child, sd) in enumerate(
+        zip(ss.spawn(2), (m["chainage_error_sd"], m["chainage_scale_sd"]), strict=True)
+    ):
+        if sd > 0:
+            out[j] = sd * np.random.default_rng(child).standard_normal((2, passes))
+    return out
+
+
 def campaign_bdpd(
     s: Mapping,
     *,
@@ -594,13 +673,43 @@ def campaign_bdpd(
     seed: np.random.SeedSequence,
     lead_roads: int = 0,
 ) -> np.ndarray:
-    """BDPD [m] on the common grid of one campaign of ``passes`` passes per state.
+    """BDPD [m] on the common grid of one campaign (:func:`campaign`'s ``bdpd``)."""
+    return campaign(
+        s,
+        healthy=healthy,
+        current=current,
+        passes=passes,
+        uncertainty=uncertainty,
+        seed=seed,
+        lead_roads=lead_roads,
+    ).bdpd
+
+
+def campaign(
+    s: Mapping,
+    *,
+    healthy: "TrackResponses | BridgeMixture",
+    current: "TrackResponses | BridgeMixture",
+    passes: int,
+    uncertainty: Uncertainty,
+    seed: np.random.SeedSequence,
+    lead_roads: int = 0,
+) -> Campaign:
+    """One campaign of ``passes`` passes per state: its BDPD [m] on the common grid.
 
     ``s`` is the resolved scenario (its ``measurement.snr_db``, ``road.track``,
-    inversion initial conditions and errors, and drift removal are used); ``healthy``
-    and ``current`` give the passes of the baseline and monitoring states. With
-    ``lead_roads`` > 0 every pass draws one of that many lead-in roads
+    inversion initial conditions and errors, drift removal and positioning keys are
+    used); ``healthy`` and ``current`` give the passes of the baseline and monitoring
+    states. With ``lead_roads`` > 0 every pass draws one of that many lead-in roads
     (:class:`LeadInBank`) and enters the record in its own state.
+
+    Without positioning errors (:func:`positioning`) the accelerations of each state
+    are averaged and inverted once. With them every pass is inverted on its own, its
+    AP placed at its declared positions ``e + (1 + k) x``
+    (:func:`campaign_chainage_errors`) and, with ``measurement.registration``,
+    registered onto the reference pass -- the first pass of the healthy state, at its
+    own declared positions, as in ``bdpd campaign`` (:func:`register_campaign`); the
+    APs of each state are then averaged on the grid (:func:`_positioned_bdpd`).
     """
     from bdpd.drift import approach_mask, remove_drift
     from bdpd.scenario import DRIFT_SKIP_S, inversion_initial_conditions
@@ -632,6 +741,10 @@ def campaign_bdpd(
         if lead_roads
         else None
     )
+    positioned = positioning(s)
+    if positioned:
+        chainage = campaign_chainage_errors(s, passes, seed=seed)
+        recorded = ([], [])
     aps = []
     for state, responses in enumerate((healthy, current)):
         acc_sum = 0.0
@@ -642,8 +755,13 @@ def campaign_bdpd(
             if snr is not None:  # each channel its own sigma from its own rms
                 sigma = np.array([noise_std(a, snr_db=snr) for a in acc])
                 acc = acc + sigma[:, None] * noise_rng.standard_normal(acc.shape)
+            if positioned:  # each pass inverted on its own (the chain is linear)
+                recorded[state].append((acc, st))
+                continue
             acc_sum = acc_sum + acc
             state_sum = state_sum + st
+        if positioned:
+            continue
         acc_mean, st_mean = acc_sum / passes, state_sum / passes
         if multi:
             aps.append(
@@ -663,18 +781,22 @@ def campaign_bdpd(
             true_state=tuple(st_mean),
         )
         aps.append(ap)
+    if positioned:
+        return _positioned_campaign(s, model, healthy.cross, recorded, chainage)
     cross = healthy.cross
     if multi:  # the axle-averaged BDPD: each AP on the same bridge positions
         grid = np.linspace(0.0, cross.bridge.length, GRID_POINTS)
         x1 = cross.x[:, 0]
         offsets = aps[0].offsets
-        return np.mean(
-            [
-                np.interp(grid, x1 - off, aps[1].profiles[:, c])
-                - np.interp(grid, x1 - off, aps[0].profiles[:, c])
-                for c, off in enumerate(offsets)
-            ],
-            axis=0,
+        return Campaign(
+            np.mean(
+                [
+                    np.interp(grid, x1 - off, aps[1].profiles[:, c])
+                    - np.interp(grid, x1 - off, aps[0].profiles[:, c])
+                    for c, off in enumerate(offsets)
+                ],
+                axis=0,
+            )
         )
     x = cross.x
     if s["inversion"]["drift_removal"] == "approach":
@@ -682,7 +804,99 @@ def campaign_bdpd(
         fit = approach_mask(t, x, skip_s=DRIFT_SKIP_S, bridge_start=0.0)
         aps[1], _ = remove_drift(t, aps[1], aps[0], fit=fit)
     grid = np.linspace(0.0, cross.bridge.length, GRID_POINTS)
-    return np.interp(grid, x, aps[1]) - np.interp(grid, x, aps[0])
+    return Campaign(np.interp(grid, x, aps[1]) - np.interp(grid, x, aps[0]))
+
+
+def register_campaign(
+    s: Mapping, passes: Sequence[Sequence[tuple[np.ndarray, np.ndarray]]]
+) -> tuple[tuple, ...]:
+    """Registration of every pass ``(x declared, AP)`` of every state onto the
+    reference pass, ``passes[0][0]`` (its own registration: the identity).
+
+    :func:`bdpd.scenario.registration_of` (:func:`bdpd.registration.register` with
+    ``measurement.registration_max_shift`` and, for ``approach_scale``, the scale):
+    the registration sees only the APs and the declared positions.
+    """
+    from bdpd.registration import Registration
+    from bdpd.scenario import registration_of
+
+    ref = passes[0][0]
+    return tuple(
+        tuple(
+            Registration.identity()
+            if (state, k) == (0, 0)
+            else registration_of(s, ref, p)
+            for k, p in enumerate(state_passes)
+        )
+        for state, state_passes in enumerate(passes)
+    )
+
+
+def _positioned_campaign(
+    s: Mapping, model, cross: Crossing, recorded: tuple, chainage: np.ndarray
+) -> Campaign:
+    """The campaign of passes ``recorded`` ((accelerations, entry state) per pass of
+    each state) at the declared positions given by ``chainage`` (2, state, pass).
+
+    Each pass is inverted on its own and its AP placed at ``e + (1 + k) x``; with
+    ``measurement.registration`` the positions are mapped onto the reference pass's
+    (:meth:`bdpd.registration.Registration.to_reference`) and a pass whose
+    registration is ambiguous is left out of its state's average (as a field
+    engineer drops a pass ``bdpd campaign`` refuses); the APs of each state are
+    averaged on the grid (cubic spline, :func:`bdpd.difference.on_grid`).
+    """
+    from bdpd.difference import on_grid
+    from bdpd.scenario import inversion_initial_conditions
+
+    grid = np.linspace(0.0, cross.bridge.length, GRID_POINTS)
+    declared = []
+    for state, passes in enumerate(recorded):
+        ic = inversion_initial_conditions(s, ("baseline", "monitoring")[state])
+        declared.append(
+            [
+                (
+                    chainage[0, state, k] + (1.0 + chainage[1, state, k]) * cross.x,
+                    apparent_profile(
+                        acc[0],
+                        acc[1],
+                        vehicle=model,
+                        dt=cross.dt,
+                        initial_conditions=ic,
+                        true_state=tuple(st),
+                    ),
+                )
+                for k, (acc, st) in enumerate(passes)
+            ]
+        )
+    regs = None
+    placed = declared
+    if s["measurement"]["registration"] != "none":
+        regs = register_campaign(s, declared)
+        placed = [
+            [
+                (r.to_reference(x), ap)
+                for (x, ap), r in zip(d, rs, strict=True)
+                if not r.flagged
+            ]
+            for d, rs in zip(declared, regs, strict=True)
+        ]
+    means = []
+    for state, passes in enumerate(placed):
+        if not passes:
+            raise ValueError(
+                f"measurement.registration: every pass of the "
+                f"{('healthy', 'current')[state]} state is ambiguous "
+                f"({regs[state][-1].reason}): no pass left to average"
+            )
+        try:
+            means.append(np.mean([on_grid(x, ap, grid) for x, ap in passes], axis=0))
+        except ValueError as err:
+            raise ValueError(
+                f"{err} after the positioning errors (measurement.chainage_error_sd "
+                f"= {s['measurement']['chainage_error_sd']:g} m): lengthen "
+                "road.approach or road.exit"
+            ) from None
+    return Campaign(means[1] - means[0], chainage=chainage, registrations=regs)
 
 
 def _axle_profiles(s, model, vehicle, acc, st, responses, state: int):
@@ -711,7 +925,13 @@ def _axle_profiles(s, model, vehicle, acc, st, responses, state: int):
 __all__ = [
     "BLIND_DETECTORS",
     "BridgeMixture",
+    "CHAINAGE_CHILD",
+    "Campaign",
     "bridge_draws",
+    "campaign",
+    "campaign_chainage_errors",
+    "positioning",
+    "register_campaign",
     "lagrange_weights",
     "multiplier_nodes",
     "DETECTORS",

@@ -1454,18 +1454,26 @@ def chainage_errors(s: Mapping, *, seed: np.random.SeedSequence) -> tuple | None
     return (float(e[0]), float(e[1])), (float(k[0]), float(k[1]))
 
 
-def register_monitoring(s: Mapping, baseline, monitoring) -> Registration:
-    """Registration of the monitoring pass ``(x, ap)`` onto the baseline pass, both at
+def registration_of(s: Mapping, reference, other) -> Registration:
+    """Registration of pass ``other`` ``(x, ap)`` onto the ``reference`` pass, both at
     their declared positions, by ``measurement.registration`` (``approach``: shift,
-    ``approach_scale``: shift and scale); an ambiguous one fails the pair."""
+    ``approach_scale``: shift and scale; :func:`bdpd.registration.register` with
+    ``measurement.registration_max_shift``); possibly flagged (ambiguous)."""
     m = s["measurement"]
-    reg = register(
-        *baseline,
-        *monitoring,
+    return register(
+        *reference,
+        *other,
         span=bridge_length(s),
         max_shift=m["registration_max_shift"],
         scale=m["registration"] == "approach_scale",
     )
+
+
+def register_monitoring(s: Mapping, baseline, monitoring) -> Registration:
+    """Registration of the monitoring pass ``(x, ap)`` onto the baseline pass
+    (:func:`registration_of`); an ambiguous one fails the pair."""
+    m = s["measurement"]
+    reg = registration_of(s, baseline, monitoring)
     if reg.flagged:
         raise ValueError(
             f"measurement.registration = {m['registration']}: the monitoring pass's "
@@ -1481,6 +1489,7 @@ __all__ = [
     "PairResult",
     "chainage_errors",
     "register_monitoring",
+    "registration_of",
     "resolve",
     "resolve_changes",
     "pair_by_passes",

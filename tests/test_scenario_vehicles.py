@@ -204,11 +204,44 @@ def test_positioning_errors_are_refused_for_multi_axle_vehicles(measurement):
 @pytest.mark.parametrize(
     "section, match",
     [
-        ({"measurement": {"chainage_error_sd": 1.0}}, "chainage_error_sd must be 0"),
-        ({"measurement": {"registration": "approach"}}, "registration must be none"),
+        (
+            {
+                "measurement": {"chainage_error_sd": 1.0},
+                "vehicle": {"model": "half_car"},
+            },
+            "quarter car only",
+        ),
+        (
+            {
+                "measurement": {"registration": "approach"},
+                "inversion": {
+                    "initial_conditions": "zero",
+                    "drift_removal": "approach",
+                },
+            },
+            "drift_removal does not combine",
+        ),
+        (
+            {"measurement": {"registration": "approach"}, "road": {"class": "smooth"}},
+            "rough road",
+        ),
     ],
 )
 def test_detection_design_refuses_what_its_campaigns_do_not_model(section, match):
+    """Positioning errors in a detection design: quarter car, no drift removal, a
+    rough road (what resolve refuses for a pair is refused for the design too)."""
     study = {"design": "detection", "depths": [0.0, 0.2], "pairs": 4, **section}
     with pytest.raises(ValueError, match=match):
         parse_study("d", study, {"road": {"approach": 100.0}})
+
+
+def test_detection_design_takes_positioning_errors_on_the_quarter_car():
+    study = {
+        "design": "detection",
+        "depths": [0.0, 0.2],
+        "pairs": 4,
+        "measurement": {"chainage_error_sd": 3.0, "registration": "approach"},
+        "road": {"exit": 15.0},
+    }
+    spec = parse_study("d", study, {"road": {"class": "A", "approach": 100.0}})
+    assert spec.scenario["measurement"]["registration"] == "approach"

@@ -418,9 +418,10 @@ def campaign_evaluator(
         TrackResponses,
         bdpd_peak,
         bridge_draws,
-        campaign_bdpd,
+        campaign,
         lagrange_weights,
         multiplier_nodes,
+        positioning,
     )
     from bdpd.scenario import axle_spacing, true_vehicle
     from bdpd.study.seeds import child_seed
@@ -501,6 +502,7 @@ def campaign_evaluator(
             np.outer(w_e, w_m).ravel(),
         )
 
+    positioned = positioning(base)
     depth_col = design["damage.depth"].values
     passes_col = design["passes"].values
     road_col = design["road"].values
@@ -514,7 +516,7 @@ def campaign_evaluator(
         depth, at, road = float(depth_col[row]), float(at_col[row]), int(road_col[row])
         row_seed = pair_seed(seed, name, row, "per_sample")
         mult = bridge_draws(unc, child_seed(row_seed, 3))  # after the 3 campaign draws
-        curve = campaign_bdpd(
+        result = campaign(
             base,
             healthy=state(0.0, at, road, mult[0]),
             current=state(depth, at, road, mult[1]),
@@ -523,15 +525,91 @@ def campaign_evaluator(
             seed=row_seed,
             lead_roads=len(lead_roads),
         )
-        return {
+        curve = result.bdpd
+        out = {
             "bdpd": curve,
             "bdpd_peak": float(bdpd_peak(curve[None])[0]),
             "crack_at": at,
             "bridge_stiffness": mult[:, 0],
             "bridge_mass": mult[:, 1],
         }
+        if positioned:
+            out.update(_positioning_values(result))
+        return out
 
     return evaluate
+
+
+def _positioning_values(result) -> dict[str, Any]:
+    """Per-campaign positioning columns (:func:`positioning_columns`) of a
+    :class:`bdpd.detection.Campaign`."""
+    e, k = result.chainage
+    out = {
+        "chainage_error_rms": np.sqrt(np.mean(e**2, axis=1)),
+        "chainage_scale_rms": np.sqrt(np.mean(k**2, axis=1)),
+    }
+    regs = result.registrations
+    if regs is not None:
+        out["registration_dropped"] = result.dropped().astype(float)
+        # the shift error relative to the reference: truth e - e_ref (k = 0)
+        err = [
+            [
+                r.shift - (e[s, j] - e[0, 0])
+                for j, r in enumerate(rs)
+                if not r.flagged and (s, j) != (0, 0)
+            ]
+            for s, rs in enumerate(regs)
+        ]
+        out["registration_shift_error_rms"] = np.array(
+            [np.sqrt(np.mean(np.square(v))) if v else np.nan for v in err]
+        )
+    return out
+
+
+def positioning_columns(registration: bool) -> dict[str, Column]:
+    """Columns of a detection chunk with positioning errors (TRUTH, not seen by any
+    detector) and, with registration, what it did."""
+    cols = {
+        "chainage_error_rms": Column(
+            cf(
+                "TRUE rms positioning offset e of the state's passes (truth)",
+                "m",
+                allow_missing=True,
+            ),
+            dims=("state",),
+            shape=(2,),
+        ),
+        "chainage_scale_rms": Column(
+            cf(
+                "TRUE rms positioning scale error k of the state's passes (truth)",
+                "1",
+                allow_missing=True,
+            ),
+            dims=("state",),
+            shape=(2,),
+        ),
+    }
+    if registration:
+        cols["registration_dropped"] = Column(
+            cf(
+                "passes of the state left out: registration ambiguous (flagged)",
+                "1",
+                allow_missing=True,
+            ),
+            dims=("state",),
+            shape=(2,),
+        )
+        cols["registration_shift_error_rms"] = Column(
+            cf(
+                "rms error of the registered shifts against the truth e - e_ref "
+                "(the state's registered passes but the reference; NaN: none)",
+                "m",
+                allow_missing=True,
+            ),
+            dims=("state",),
+            shape=(2,),
+        )
+    return cols
 
 
 def evaluate_detection_rows(
@@ -549,8 +627,13 @@ def evaluate_detection_rows(
 
     Failed campaigns are recorded like failed pairs (NaN, ``failed``, ``error``).
     """
+    from bdpd.detection import positioning
+
     spec = as_study(study, name=name)
     columns = detection_columns()
+    base = resolve(study_scenario(defaults, spec))
+    if positioning(base):
+        columns |= positioning_columns(base["measurement"]["registration"] != "none")
     result = run_rows(
         rows,
         campaign_evaluator(name, spec, defaults, design, seed=seed),

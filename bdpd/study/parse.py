@@ -119,11 +119,9 @@ def parse_study(
         )
     if model == "pair" and check_scenario:
         try:
-            base = resolve(merge_scenario(defaults or {}, common["scenario"]))
+            resolve(merge_scenario(defaults or {}, common["scenario"]))
         except ValueError as err:
             raise StudyError(f"{where}: {err}") from None
-        if design == "detection":
-            _check_detection_scenario(where, base)
     if design == "detection":
         return _parse_detection(where, study, common)
     if design == "cartesian":
@@ -247,22 +245,6 @@ def parse_distribution(where: str, spec: Any) -> Distribution:
     if kind == "blab_litzka" and not 0 < params.get("coverage", DEFAULT_COVERAGE) < 1:
         raise StudyError(f"{where}.coverage must be in (0, 1)")
     return Distribution(kind, params)
-
-
-def _check_detection_scenario(where: str, s: Mapping) -> None:
-    """What the detection design's campaigns (bdpd.detection) do not model is refused,
-    never ignored: positioning errors (measurement.chainage_*, registration)."""
-    m = s["measurement"]
-    for key in ("chainage_error_sd", "chainage_scale_sd"):
-        if m[key] != 0:
-            raise StudyError(
-                f"{where}: measurement.{key} must be 0 for a detection design (its "
-                "campaigns do not model positioning errors)"
-            )
-    if m["registration"] != "none":
-        raise StudyError(
-            f"{where}: measurement.registration must be none for a detection design"
-        )
 
 
 def _parse_detection(where: str, study: Mapping, common: dict) -> DetectionStudy:
