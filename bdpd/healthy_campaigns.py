@@ -165,7 +165,6 @@ def simulate_campaign(
     )
     road_ss, truck_ss, *pass_ss = ss.spawn(2 + len(plans))
     s0 = simulated_scenario(m, plans[0], lead_in=0.0)
-    longest = max(plans, key=lambda p: -p.start + p.end)
     s_road = copy.deepcopy(s0)
     if lead_ins is not None:
         lead = list(lead_ins)
@@ -178,7 +177,9 @@ def simulate_campaign(
     s_road["road"]["approach"] = max(
         -p.start + li for p, li in zip(plans, lead, strict=True)
     )
-    s_road["road"]["exit"] = max(0.0, longest.end - m.span) + RUN_OUT
+    # the road reaches the furthest record end (not the longest record's: with
+    # declared starts metres apart the longest record need not end furthest along)
+    s_road["road"]["exit"] = max(0.0, max(p.end for p in plans) - m.span) + RUN_OUT
     carpet, y_nominal = _carpet(s_road, cal["wander_sigma"], seed=road_ss)
     q = sample_multipliers(1, sd=cal["truck_sd"], seed=truck_ss)
     truth = m.vehicle.scaled(**multiplier_dicts(q)[0])

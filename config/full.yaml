@@ -53,3 +53,43 @@ studies:
     measurement: {snr_db: 60.0}
     vehicle: {model: articulated_5axle}
     chunk_size: 400
+  # Issue 18: positioning errors along the road (a declared bridge start N(0, 3 m) per
+  # pass, a phone's GNSS) in the same campaigns, unregistered and registered onto the
+  # first healthy pass (README "Beyond the paper", positioning), against correctly
+  # placed passes. No wander: on the isotropic carpet passes more than ~0.4 m apart
+  # do not register with confidence (docs/registration.md), so wander and registration
+  # are not combined here. road.exit covers the bridge for a pass declared short.
+  det_chainage_exact:
+    design: detection
+    depths: [0.0, 0.1, 0.2, 0.3]
+    pairs: 100
+    passes: [1, 4]
+    detectors: [bdpd_peak, scan, mahalanobis]
+    uncertainty: {truck_sd: 0.1, wander_sigma: null}
+    measurement: {snr_db: 60.0}
+    road: {exit: 15.0}
+    chunk_size: 400
+  det_chainage_none:
+    design: detection
+    depths: [0.0, 0.1, 0.2, 0.3]
+    pairs: 100
+    passes: [1, 4]
+    detectors: [bdpd_peak, scan, mahalanobis]
+    uncertainty: {truck_sd: 0.1, wander_sigma: null}
+    measurement: {snr_db: 60.0, chainage_error_sd: 3.0}
+    road: {exit: 15.0}
+    chunk_size: 400
+  det_chainage_registered:
+    design: detection
+    depths: [0.0, 0.1, 0.2, 0.3]
+    pairs: 100
+    passes: [1, 4]
+    detectors: [bdpd_peak, scan, mahalanobis]
+    uncertainty: {truck_sd: 0.1, wander_sigma: null}
+    measurement:
+      snr_db: 60.0
+      chainage_error_sd: 3.0
+      registration: approach
+      registration_max_shift: 20.0
+    road: {exit: 15.0}
+    chunk_size: 400

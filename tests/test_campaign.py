@@ -236,3 +236,21 @@ def test_example_campaign_end_to_end(tmp_path, capsys, healthy):
         assert later["p_value"] > 0.05 and later["bdpd_peak"] < later["threshold"]
     else:
         assert later["p_value"] <= 0.02 and later["bdpd_peak"] > later["threshold"]
+
+
+def test_simulated_campaign_covers_every_record_when_the_starts_differ():
+    """Declared bridge starts metres apart: the longest record (the first) does not
+    end furthest along. Every simulated pass covers its own recorded extent (the
+    simulated road reaches the largest end, not the longest record's)."""
+    m = _small_manifest(0.002)
+    plans = [
+        H.PassPlan("a", 25.0, 0.004, -50.0, 12.0),  # the longest record: 62 m
+        H.PassPlan("a", 25.0, 0.004, -40.0, 15.0),  # ends 3 m further along
+        H.PassPlan("b", 25.0, 0.004, -44.0, 13.0),
+        H.PassPlan("b", 25.0, 0.004, -38.0, 14.5),
+    ]
+    passes = H.simulate_campaign(m, plans, seed=3, lead_ins=[10.0] * 4)
+    for plan, p in zip(plans, passes, strict=True):
+        x = p.recording.position
+        assert x[0] == pytest.approx(plan.start, abs=0.1)
+        assert x[-1] == pytest.approx(plan.end, abs=0.1)
