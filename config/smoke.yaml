@@ -36,6 +36,22 @@ studies:
     scan: {positions: 19}
     chunk_size: 40
     measurement: {snr_db: 60.0}
+  smoke_detection_chainage:         # positioning errors registered (issue 18)
+    design: detection
+    depths: [0.0, 0.3]
+    pairs: 4
+    passes: [2]
+    bootstrap: 10
+    scan: {positions: 9}
+    detectors: [bdpd_peak, scan]
+    uncertainty: {truck_sd: 0.1, wander_sigma: null}
+    measurement:
+      snr_db: 60.0
+      chainage_error_sd: 1.0
+      registration: approach
+      registration_max_shift: 5.0
+    road: {exit: 15.0}
+    chunk_size: 16                  # one job: the workflow tests stay short
   smoke_vehicles:
     design: cartesian
     levels:
