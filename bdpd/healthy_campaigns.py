@@ -304,6 +304,22 @@ def check_calibration(m: Manifest, n: int) -> int:
     return n
 
 
+def _registration_hint(wander_sigma: float) -> str:
+    """Why a simulated campaign's registration fails: a limit, not a fault."""
+    if wander_sigma == 0:
+        return ""
+    return (
+        f". Its passes wander N(0, calibration.wander_sigma = {wander_sigma:g} m) "
+        f"across the lane, so two of them are typically {math.sqrt(2) * wander_sigma:.2g} m "
+        "apart; on the simulated (isotropic) road carpet wheel paths more than "
+        "~0.3-0.4 m apart no longer register with confidence (their short "
+        "wavelengths differ: a limit of registering on the road, not a fault of the "
+        "campaign; docs/registration.md). The recorded passes did register, so their "
+        "wheel paths are closer than that: give calibration.wander_sigma their "
+        "wander, or use alignment.method none"
+    )
+
+
 def calibrate(
     m: Manifest, result: CampaignResult, passes: list[Pass], n: int, *, log=None
 ) -> Calibration:
@@ -326,7 +342,16 @@ def calibrate(
     stat = cal["statistic"]
     sims, curves = [], []
     for j, ss in enumerate(np.random.SeedSequence(cal["seed"]).spawn(n)):
-        sim = analyse_passes(simulate_campaign(m, plans, seed=ss, cache=cache), m)
+        simulated = simulate_campaign(m, plans, seed=ss, cache=cache)
+        try:
+            sim = analyse_passes(simulated, m)
+        except ValueError as err:
+            if m.alignment["method"] == "none":
+                raise
+            raise ValueError(
+                f"calibration: simulated healthy campaign {j + 1} of {n}: {err}"
+                + _registration_hint(cal["wander_sigma"])
+            ) from None
         sims.append(sim.indicators[stat])
         curves.append(sim.bdpd)
         if log is not None and (j + 1) % 20 == 0:

@@ -254,3 +254,42 @@ def test_simulated_campaign_covers_every_record_when_the_starts_differ():
         x = p.recording.position
         assert x[0] == pytest.approx(plan.start, abs=0.1)
         assert x[-1] == pytest.approx(plan.end, abs=0.1)
+
+
+def _aligned_manifest(wander, seed):
+    return C.manifest_from_dict(
+        {
+            "name": "w",
+            "bridge": {"span": 10.0, "modes": 5, "elements": 20},
+            "alignment": {"method": "approach"},
+            "calibration": {
+                "wander_sigma": wander,
+                "snr_db": 60.0,
+                "seed": seed,
+                "lead_in": 20.0,
+                "false_alarm_rate": 0.5,
+            },
+            "passes": [
+                {"file": f"{i}.csv", "state": s, "bridge_start": 0.0}
+                for i, s in enumerate("aabb")
+            ],
+        }
+    )
+
+
+def test_calibration_with_alignment_says_when_the_wander_is_too_large():
+    """Aligned campaign, --calibrate: the simulated healthy passes wander N(0,
+    calibration.wander_sigma); with 0.25 m (the default) some are 0.4-0.7 m from the
+    reference pass and do not register (a limit of registration on the isotropic
+    carpet), and the error says so, naming the key; the same seed with the recorded
+    passes' 2 mm of wander calibrates."""
+    plans = [H.PassPlan(s, 25.0, 0.004, -60.0, 15.0) for s in "aabb"]
+    m = _aligned_manifest(0.002, 2)
+    observed = H.simulate_campaign(m, plans, seed=11)
+    result = C.analyse_passes(observed, m)
+    with pytest.raises(ValueError, match="calibration.wander_sigma = 0.25 m") as err:
+        H.calibrate(_aligned_manifest(0.25, 2), result, observed, 1)
+    assert "registration of simulated pass 2 is ambiguous" in str(err.value)
+    assert "not a fault of the campaign" in str(err.value)
+    cal = H.calibrate(m, result, observed, 1)
+    assert np.all(np.isfinite(cal.simulated[:, 1]))
