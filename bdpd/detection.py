@@ -39,6 +39,14 @@ affine in the road profile and linear in the noise, and a carpet track at ``y`` 
 linear interpolation of its two neighbouring grid lines, so a pass at ``y`` is the same
 interpolation of the passes along those grid lines (computed once and cached), and the
 average of N apparent profiles is the inversion of the averaged accelerations.
+
+Positioning along the road (issue 18; ``measurement.chainage_error_sd``,
+``chainage_scale_sd``, ``registration``): a pass's signals do not depend on where it
+is *declared* to be, only its AP's x axis does, so each pass is inverted on its own
+and its AP placed at its declared positions ``e + (1 + k) x``; with registration each
+pass is registered onto the campaign's reference pass (the first healthy pass, as in
+``bdpd campaign``) from the APs and declared positions alone, an ambiguous one left
+out of its state's average (:func:`campaign`).
 """
 
 from collections.abc import Mapping, Sequence

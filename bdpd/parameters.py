@@ -487,7 +487,8 @@ SCENARIO: tuple[Param, ...] = (
         "none",
         "Registration of the monitoring pass onto the baseline pass (the reference) "
         "by their APs off the span (bdpd.registration): none, approach (shift), "
-        "approach_scale (shift and scale).",
+        "approach_scale (shift and scale); in a detection design every pass onto the "
+        "campaign's first healthy pass.",
         kind="choice",
         choices=("none", "approach", "approach_scale"),
     ),
@@ -495,7 +496,8 @@ SCENARIO: tuple[Param, ...] = (
         "measurement.registration_max_shift",
         MAX_SHIFT,
         "Largest shift the registration searches; the declared span widened by it on "
-        "both sides is never used (a registration at the bound fails the pair).",
+        "both sides is never used (a registration at the bound fails the pair; a "
+        "detection campaign leaves the pass out).",
         "m",
         noun="a length",
         low=0.0,

@@ -14,7 +14,11 @@ The stream numbers are part of the results: changing one changes every draw of i
 A pair's own seed is split further in :func:`bdpd.scenario.run_pair`: road carpet,
 baseline noise, monitoring noise, then -- only when positioning errors are drawn
 (``measurement.chainage_error_sd``/``chainage_scale_sd``) -- a fourth child for them,
-spawned after the others so that their values do not change.
+spawned after the others so that their values do not change. A detection
+campaign's seed (the row's pair seed) has the children wander, truck errors, noise
+(0-2), the true bridge (3), the lead-in roads (4) and -- only read when positioning
+errors are drawn -- the passes' positioning errors (5,
+:data:`bdpd.detection.CHAINAGE_CHILD`).
 """
 
 from __future__ import annotations

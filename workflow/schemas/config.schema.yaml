@@ -423,7 +423,8 @@ properties:
           registration:
             description: 'Registration of the monitoring pass onto the baseline pass (the
               reference) by their APs off the span (bdpd.registration): none, approach (shift),
-              approach_scale (shift and scale).'
+              approach_scale (shift and scale); in a detection design every pass onto the
+              campaign''s first healthy pass.'
             enum:
             - none
             - approach
@@ -431,8 +432,8 @@ properties:
             default: none
           registration_max_shift:
             description: Largest shift the registration searches; the declared span widened
-              by it on both sides is never used (a registration at the bound fails the pair)
-              [m].
+              by it on both sides is never used (a registration at the bound fails the pair;
+              a detection campaign leaves the pass out) [m].
             type: number
             exclusiveMinimum: 0.0
             default: 10.0
