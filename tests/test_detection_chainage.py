@@ -86,3 +86,30 @@ def test_positioning_errors_do_not_depend_on_chunking():
         part.chainage_scale_rms.values, whole.chainage_scale_rms.values[3:5]
     )
     assert np.all(whole.chainage_scale_rms.values > 0)
+
+
+def test_registration_with_scale_errors_recovers_the_campaign():
+    """An odometer/speed scale error per pass (1 % sigma) as well: with
+    ``approach_scale`` every campaign's BDPD is the correctly placed one mapped into
+    the reference pass's declared frame ``e_ref + (1 + k_ref) x`` within 2 % of the
+    crack's peak (0.4 % measured)."""
+    exact, _ = campaigns({})
+    meas = {
+        "chainage_error_sd": 3.0,
+        "chainage_scale_sd": 0.01,
+        "registration": "approach_scale",
+    }
+    reg, s = campaigns(meas)
+    assert reg.registration_dropped.values.sum() == 0
+    deep = exact["damage.depth"].values == 0.3
+    peak = np.max(np.abs(exact.bdpd.values[deep]))
+    grid = np.linspace(0.0, 10.0, exact.sizes["x"])
+    worst = 0.0
+    for i, row in enumerate(exact["sample"].values):
+        seed = pair_seed(5, "det", int(row), "per_sample")
+        e = campaign_chainage_errors(s, 4, seed=seed)
+        x = (grid - e[0, 0, 0]) / (1.0 + e[1, 0, 0])  # true positions of the grid
+        inside = (x >= 0) & (x <= 10.0)
+        moved = np.interp(x[inside], grid, exact.bdpd.values[i])
+        worst = max(worst, np.max(np.abs(reg.bdpd.values[i][inside] - moved)) / peak)
+    assert worst < 0.02, worst
