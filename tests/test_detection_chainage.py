@@ -113,3 +113,35 @@ def test_registration_with_scale_errors_recovers_the_campaign():
         moved = np.interp(x[inside], grid, exact.bdpd.values[i])
         worst = max(worst, np.max(np.abs(reg.bdpd.values[i][inside] - moved)) / peak)
     assert worst < 0.02, worst
+
+
+def test_ambiguous_passes_are_left_out_never_used():
+    """Wheel paths far apart (wander sigma 0.5 m): passes that do not register are
+    left out of their state's average and counted (the reference, the first healthy
+    pass, never); a campaign left without a current pass fails, saying why."""
+    defaults = {
+        "bridge": {"elements": 40},
+        "road": ROAD,
+        "measurement": {
+            "snr_db": 60.0,
+            "chainage_error_sd": 3.0,
+            "registration": "approach",
+        },
+    }
+    study = {
+        "design": "detection",
+        "depths": [0.0, 0.3],
+        "pairs": 2,
+        "passes": [4],
+        "uncertainty": {"truck_sd": 0.0, "wander_sigma": 0.5},
+    }
+    st = validate_study("det", study, defaults)
+    d = design_table("det", st, seed=5)
+    s = evaluate_rows("det", st, defaults, d, range(8), seed=5, log=lambda m: None)
+    ok = s.failed.values == 0
+    dropped = s.registration_dropped.values[ok]
+    assert dropped.sum() > 0
+    assert np.all(dropped[:, 0] <= 3) and np.all(dropped[:, 1] <= 3)
+    assert np.all(np.isfinite(s.bdpd.values[ok]))
+    for err in s.error.values[~ok]:
+        assert "every pass of the current state is ambiguous" in str(err)
