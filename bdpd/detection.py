@@ -717,7 +717,7 @@ def campaign(
     (:func:`campaign_chainage_errors`) and, with ``measurement.registration``,
     registered onto the reference pass -- the first pass of the healthy state, at its
     own declared positions, as in ``bdpd campaign`` (:func:`register_campaign`); the
-    APs of each state are then averaged on the grid (:func:`_positioned_bdpd`).
+    APs of each state are then averaged on the grid (:func:`_positioned_campaign`).
     """
     from bdpd.drift import approach_mask, remove_drift
     from bdpd.scenario import DRIFT_SKIP_S, inversion_initial_conditions
