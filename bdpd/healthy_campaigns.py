@@ -165,7 +165,6 @@ def simulate_campaign(
     )
     road_ss, truck_ss, *pass_ss = ss.spawn(2 + len(plans))
     s0 = simulated_scenario(m, plans[0], lead_in=0.0)
-    longest = max(plans, key=lambda p: -p.start + p.end)
     s_road = copy.deepcopy(s0)
     if lead_ins is not None:
         lead = list(lead_ins)
@@ -178,7 +177,9 @@ def simulate_campaign(
     s_road["road"]["approach"] = max(
         -p.start + li for p, li in zip(plans, lead, strict=True)
     )
-    s_road["road"]["exit"] = max(0.0, longest.end - m.span) + RUN_OUT
+    # the road reaches the furthest record end (not the longest record's: with
+    # declared starts metres apart the longest record need not end furthest along)
+    s_road["road"]["exit"] = max(0.0, max(p.end for p in plans) - m.span) + RUN_OUT
     carpet, y_nominal = _carpet(s_road, cal["wander_sigma"], seed=road_ss)
     q = sample_multipliers(1, sd=cal["truck_sd"], seed=truck_ss)
     truth = m.vehicle.scaled(**multiplier_dicts(q)[0])
@@ -303,6 +304,22 @@ def check_calibration(m: Manifest, n: int) -> int:
     return n
 
 
+def _registration_hint(wander_sigma: float) -> str:
+    """Why a simulated campaign's registration fails: a limit, not a fault."""
+    if wander_sigma == 0:
+        return ""
+    return (
+        f". Its passes wander N(0, calibration.wander_sigma = {wander_sigma:g} m) "
+        f"across the lane, so two of them are typically {math.sqrt(2) * wander_sigma:.2g} m "
+        "apart; on the simulated (isotropic) road carpet wheel paths more than "
+        "~0.3-0.4 m apart no longer register with confidence (their short "
+        "wavelengths differ: a limit of registering on the road, not a fault of the "
+        "campaign; docs/registration.md). The recorded passes did register, so their "
+        "wheel paths are closer than that: give calibration.wander_sigma their "
+        "wander, or use alignment.method none"
+    )
+
+
 def calibrate(
     m: Manifest, result: CampaignResult, passes: list[Pass], n: int, *, log=None
 ) -> Calibration:
@@ -325,7 +342,16 @@ def calibrate(
     stat = cal["statistic"]
     sims, curves = [], []
     for j, ss in enumerate(np.random.SeedSequence(cal["seed"]).spawn(n)):
-        sim = analyse_passes(simulate_campaign(m, plans, seed=ss, cache=cache), m)
+        simulated = simulate_campaign(m, plans, seed=ss, cache=cache)
+        try:
+            sim = analyse_passes(simulated, m)
+        except ValueError as err:
+            if m.alignment["method"] == "none":
+                raise
+            raise ValueError(
+                f"calibration: simulated healthy campaign {j + 1} of {n}: {err}"
+                + _registration_hint(cal["wander_sigma"])
+            ) from None
         sims.append(sim.indicators[stat])
         curves.append(sim.bdpd)
         if log is not None and (j + 1) % 20 == 0:
