@@ -78,7 +78,7 @@ studies:
   # healthy sets (fit the detectors / set the threshold / measure false alarms) and
   # damaged campaigns for POD only. Blind detectors see the BDPD and the nominal
   # models; oracle_matched knows the true crack and bridge (a bound, not a method).
-  # Heavier versions: --configfile config/full.yaml.
+  # Heavier versions: --configfile config/config.yaml config/full.yaml.
   detection:                        # beyond the paper: POD and false alarms, single passes
     design: detection
     depths: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]

@@ -1,5 +1,6 @@
 # Opt-in heavy versions of the detection studies (README "Beyond the paper"), laid over
-# config/config.yaml:  snakemake -j2 all --configfile config/full.yaml
+# config/config.yaml (both files: --configfile replaces the default one):
+#   snakemake -j2 all --configfile config/config.yaml config/full.yaml
 # Hours on 2 cores, not part of the default run.
 studies:
   detection:
