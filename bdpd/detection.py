@@ -57,7 +57,14 @@ import numpy as np
 from bdpd.inversion import apparent_profile
 from bdpd.noise import noise_std
 from bdpd.road import Carpet, SampledProfile
-from bdpd.scenario import GRID_POINTS, ModelCache, deck_width, resolve, run_pair
+from bdpd.scenario import (
+    GRID_POINTS,
+    ModelCache,
+    deck_width,
+    resolve,
+    run_pair,
+    run_pairs,
+)
 from bdpd.transverse import DEFAULT_COVERAGE, laplace_scale
 from bdpd.truck_errors import sample_multipliers
 from bdpd.vbi import AxlePassResult, Crossing, simulate_pass
@@ -69,6 +76,8 @@ BLIND_DETECTORS = ("bdpd_peak", "scan", "mahalanobis")
 ORACLE_DETECTORS = ("oracle_matched",)
 """Detectors that use the simulation's truth (reference only)."""
 DETECTORS = (*BLIND_DETECTORS, *ORACLE_DETECTORS)
+SIGNATURE_BLOCK = 64
+"""Crack signatures run as one batch by :func:`nominal_bdpds`."""
 LEAD_IN_ROADS = 64
 """Independent lead-in roads of a detection study (``road.lead_in > 0``): each pass
 of a campaign draws one of them (a bank keeps every pass a sum of cached responses)."""
@@ -257,17 +266,11 @@ class _GridLine:
         return {"kind": "carpet grid line"}
 
 
-def nominal_bdpd(
-    scenario: Mapping, *, at: float, depth: float, cache: ModelCache
-) -> tuple[np.ndarray, np.ndarray]:
-    """Noise-free BDPD [m] of a crack at ``at`` (fraction of the span) and ``depth``.
-
-    On the scenario's bridge, a smooth road, the exact truck, true initial conditions,
-    no wander and exact positions: the signature of the crack (the BDPD a perfect
-    measurement gives).
-    Returns the grid [m] and the BDPD on it.
-    """
-    s = resolve(
+def signature_scenario(scenario: Mapping, *, at: float, depth: float) -> dict:
+    """The resolved scenario of a crack's signature: ``scenario``'s bridge with a
+    crack at ``at`` (fraction of the span) of ``depth``, a smooth road, the exact
+    truck, true initial conditions, no noise, no wander and exact positions."""
+    return resolve(
         {
             **{k: dict(v) for k, v in scenario.items()},
             "road": {**scenario.get("road", {}), "class": "smooth"},
@@ -284,7 +287,39 @@ def nominal_bdpd(
             "wander": {"baseline": 0.0, "monitoring": 0.0},
         }
     )
-    res = run_pair(s, seed=0, cache=cache, resolved=True)
+
+
+def nominal_bdpds(
+    scenario: Mapping, cracks: Sequence[tuple[float, float]], *, cache: ModelCache
+) -> np.ndarray:
+    """Noise-free BDPDs [m] on the grid of cracks ``(at, depth)`` on ``scenario``'s
+    bridge (:func:`signature_scenario`), shape (cracks, G): the signatures a perfect
+    measurement gives, their pairs run as one batch (:func:`bdpd.scenario.run_pairs`).
+    """
+    out = []
+    for b0 in range(0, len(cracks), SIGNATURE_BLOCK):  # memory: a block at a time
+        block = cracks[b0 : b0 + SIGNATURE_BLOCK]
+        pairs = run_pairs(
+            [signature_scenario(scenario, at=at, depth=d) for at, d in block],
+            seeds=[0] * len(block),
+            cache=cache,
+            resolved=True,
+        )
+        out += [res.bdpd_true for res in pairs]
+    return np.array(out).reshape(len(cracks), -1)
+
+
+def nominal_bdpd(
+    scenario: Mapping, *, at: float, depth: float, cache: ModelCache
+) -> tuple[np.ndarray, np.ndarray]:
+    """Noise-free BDPD [m] of a crack at ``at`` (fraction of the span) and ``depth``
+    (:func:`signature_scenario`). Returns the grid [m] and the BDPD on it."""
+    res = run_pair(
+        signature_scenario(scenario, at=at, depth=depth),
+        seed=0,
+        cache=cache,
+        resolved=True,
+    )
     return res.x, res.bdpd_true
 
 
@@ -330,17 +365,13 @@ def template_bank(
     cache = ModelCache(max_size=4) if cache is None else cache
     positions = np.asarray(positions, dtype=float)
     depths = np.asarray(sizing_depths, dtype=float)
-    curves = np.zeros((positions.size, depths.size + 1, GRID_POINTS))
-    templates = np.zeros((positions.size, GRID_POINTS))
-    for k, p in enumerate(positions):
-        for j, d in enumerate(depths, start=1):
-            curves[k, j] = nominal_bdpd(scenario, at=p, depth=d, cache=cache)[1]
-        hit = np.flatnonzero(depths == depth)
-        templates[k] = (
-            curves[k, hit[0] + 1]
-            if hit.size
-            else nominal_bdpd(scenario, at=p, depth=depth, cache=cache)[1]
-        )
+    wanted = list(depths) if depth in depths else [*depths, depth]
+    found = nominal_bdpds(
+        scenario, [(p, d) for p in positions for d in wanted], cache=cache
+    ).reshape(positions.size, len(wanted), -1)
+    curves = np.zeros((positions.size, depths.size + 1, found.shape[2]))
+    curves[:, 1:] = found[:, : depths.size]
+    templates = found[:, wanted.index(depth)]
     return TemplateBank(
         positions=positions,
         templates=templates,
@@ -958,6 +989,8 @@ __all__ = [
     "ledoit_wolf",
     "mahalanobis",
     "nominal_bdpd",
+    "nominal_bdpds",
+    "signature_scenario",
     "scan",
     "size_crack",
     "template_bank",
