@@ -176,7 +176,9 @@ class BeamModel:
     Create with :func:`beam_model`. ``stiffness`` and ``mass`` are dense matrices over
     the free DOFs (rigid support translations and clamped rotations removed; elastic
     bearings add their stiffness). ``length`` is the whole beam, from the first to the
-    last support; ``nodes`` the node positions [m] (each support on a node).
+    last support; ``nodes`` the node positions [m] (each support on a node);
+    ``element_groups`` the runs of equal elements as (first node x [m], elements,
+    element length [m], I [m4]).
     """
 
     length: float
@@ -196,6 +198,7 @@ class BeamModel:
     uniform: bool = True
     stiffness_full: np.ndarray = field(default=None, repr=False)
     support_nodes: np.ndarray = field(default=None, repr=False)
+    element_groups: tuple = field(default=(), repr=False)
 
     @property
     def spans(self) -> np.ndarray:
@@ -439,16 +442,7 @@ def beam_model(
         me.append(
             np.broadcast_to(consistent_mass(density * section_area, h), (n, 4, 4))
         )
-    ke, me = np.concatenate(ke), np.concatenate(me)
-
-    ndof = 2 * (elements + 1)
-    k = np.zeros((ndof, ndof))
-    m = np.zeros((ndof, ndof))
-    idx = 2 * np.arange(elements)[:, None] + np.arange(4)[None, :]
-    rows = np.repeat(idx, 4, axis=1)
-    cols = np.tile(idx, (1, 4))
-    np.add.at(k, (rows.ravel(), cols.ravel()), ke.reshape(elements, 16).ravel())
-    np.add.at(m, (rows.ravel(), cols.ravel()), me.reshape(elements, 16).ravel())
+    k, m = _assemble(np.concatenate(ke)), _assemble(np.concatenate(me))
     support_nodes = np.concatenate([[0], np.cumsum(counts)])
     fixed = []
     for sup, node in zip(supports, support_nodes, strict=True):
@@ -460,7 +454,7 @@ def beam_model(
                 fixed.append(dof)
             elif stiffness > 0:
                 k[dof, dof] += stiffness
-    free = np.setdiff1d(np.arange(ndof), fixed)
+    free = np.setdiff1d(np.arange(k.shape[0]), fixed)
     k_free = k[np.ix_(free, free)]
     return BeamModel(
         length=length,
@@ -480,7 +474,59 @@ def beam_model(
         uniform=uniform,
         stiffness_full=k,
         support_nodes=support_nodes,
+        element_groups=tuple(
+            (float(x0), int(n), float(h), float(inertia))
+            for x0, n, h, inertia, _ in groups
+        ),
     )
+
+
+def _assemble(element_matrices: np.ndarray) -> np.ndarray:
+    """Dense matrix over all DOFs of a beam's (n_elements, 4, 4) element matrices."""
+    elements = element_matrices.shape[0]
+    ndof = 2 * (elements + 1)
+    out = np.zeros((ndof, ndof))
+    idx = 2 * np.arange(elements)[:, None] + np.arange(4)[None, :]
+    rows = np.repeat(idx, 4, axis=1)
+    cols = np.tile(idx, (1, 4))
+    np.add.at(
+        out,
+        (rows.ravel(), cols.ravel()),
+        element_matrices.reshape(elements, 16).ravel(),
+    )
+    return out
+
+
+def stiffness_change(fe: BeamModel, taper) -> tuple[np.ndarray, np.ndarray]:
+    """Stiffness of the flexural rigidity ``EI0(x) taper(x)`` of the beam ``fe``.
+
+    A crack whose stiffness factor is ``1 - loss * taper(x)``
+    (:class:`bdpd.damage.SinhaCrack`) gives the stiffness ``K0 - loss * T`` with
+    ``T`` this matrix: linear in the loss, so every depth of one crack is the same
+    ``K0`` and ``T`` (element stiffnesses integrated at the same Gauss points as
+    :func:`beam_model`; support springs are not in ``T``).
+
+    Parameters
+    ----------
+    fe : BeamModel
+        The healthy beam (its elements, sections and supports).
+    taper : callable
+        ``taper(x)`` at positions [m], >= 0.
+
+    Returns
+    -------
+    t, t_full : ndarray
+        ``T`` over the free DOFs and over all DOFs [N m-1, N, N m].
+    """
+    ke = []
+    for x0, n, h, inertia in fe.element_groups:
+        x_gauss = x0 + (np.arange(n)[:, None] + _GAUSS_X[None, :]) * h
+        factor = np.asarray(taper(x_gauss), dtype=float)
+        if factor.shape != x_gauss.shape or not np.all(np.isfinite(factor)):
+            raise ValueError("the taper must be finite along the span")
+        ke.append(element_stiffness(fe.youngs_modulus * inertia * factor, h))
+    t_full = _assemble(np.concatenate(ke))
+    return t_full[np.ix_(fe.free_dofs, fe.free_dofs)], t_full
 
 
 def _per_span(name: str, value, n_spans: int) -> float | tuple[float, ...]:
@@ -517,5 +563,6 @@ __all__ = [
     "distribute_elements",
     "simple_supports",
     "spans_of",
+    "stiffness_change",
     "table2_section",
 ]

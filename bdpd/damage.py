@@ -50,12 +50,21 @@ class SinhaCrack:
         _checks.finite("damage position", self.position)
         _checks.positive("crack half length", self.half_length)
 
+    @property
+    def loss(self) -> float:
+        """``1 - EI_c/EI0 = 1 - (1 - depth)^3``: the fraction of EI lost at the crack."""
+        return 1.0 - (1.0 - self.depth) ** 3
+
+    def taper(self, x: np.ndarray) -> np.ndarray:
+        """``max(0, 1 - |x - x_c| / l_c)`` at positions ``x`` [m]: the shape of the
+        loss, independent of the depth (so ``EI/EI0 = 1 - loss * taper``, linear in
+        :attr:`loss`: the stiffness of every depth is ``K0 - loss * K_taper``)."""
+        x = np.asarray(x, dtype=float)
+        return np.maximum(0.0, 1.0 - np.abs(x - self.position) / self.half_length)
+
     def __call__(self, x: np.ndarray) -> np.ndarray:
         """EI(x)/EI0 at positions ``x`` [m]."""
-        x = np.asarray(x, dtype=float)
-        loss = 1.0 - (1.0 - self.depth) ** 3
-        taper = np.maximum(0.0, 1.0 - np.abs(x - self.position) / self.half_length)
-        return 1.0 - loss * taper
+        return 1.0 - self.loss * self.taper(x)
 
 
 def sinha_crack(

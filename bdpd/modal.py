@@ -185,15 +185,28 @@ def modal_bridge(
             raise ValueError(
                 f"modes must be <= the number of free DOFs ({n}), got {modes}"
             )
+    lam, phi = lowest_modes(fe.stiffness, fe.mass, n if modes is None else modes)
+    return modal_from(fe, lam, phi, damping_ratio=damping_ratio, rayleigh=rayleigh)
+
+
+def lowest_modes(
+    stiffness: np.ndarray, mass: np.ndarray, modes: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """The ``modes`` lowest eigenpairs of ``K phi = lam M phi`` by a dense solver.
+
+    Returns ``lam`` [rad2 s-2] ascending and the mass-normalised shapes (columns).
+    Raises ValueError for a rigid-body mode (K not positive definite).
+    """
+    n = stiffness.shape[0]
     # The flexibility form M phi = mu K phi, mu = 1 / omega^2: the low modes are its
     # largest eigenvalues, which a dense solver gets to full relative precision; the
     # stiffness form K phi = lam M phi gets its smallest ones only to ~cond(K) eps
     # (~1e-8 relative for the 100-element beam, changing with the BLAS threads).
-    subset = None if modes is None or modes == n else (n - modes, n - 1)
+    subset = None if modes == n else (n - modes, n - 1)
     try:
         mu, psi = scipy.linalg.eigh(
-            fe.mass,
-            fe.stiffness,
+            mass,
+            stiffness,
             subset_by_index=subset,
             check_finite=False,
             driver="gvd" if subset is None else "gvx",
@@ -203,8 +216,20 @@ def modal_bridge(
     if mu[0] <= 0:
         raise ValueError("the bridge model has a rigid-body mode: check its supports")
     mu, psi = mu[::-1], psi[:, ::-1]  # lowest frequency first
-    lam = 1.0 / mu
-    phi = psi / np.sqrt(mu)  # mass-normalised: phi' M phi = I (psi' K psi = I)
+    return 1.0 / mu, psi / np.sqrt(mu)  # mass-normalised: phi' M phi = I
+
+
+def modal_from(
+    fe: BridgeFE,
+    lam: np.ndarray,
+    phi: np.ndarray,
+    *,
+    damping_ratio: float,
+    rayleigh: tuple[float, float] | None = None,
+) -> ModalBridge:
+    """The :class:`ModalBridge` of ``fe`` with eigenvalues ``lam`` [rad2 s-2]
+    (ascending) and mass-normalised shapes ``phi``: Rayleigh damping as
+    :func:`modal_bridge` (fitted on modes 1 and 2 unless ``rayleigh`` is given)."""
     omega = np.sqrt(lam)
     if rayleigh is not None:
         alpha, beta = (
@@ -226,4 +251,206 @@ def modal_bridge(
         zeta=zeta,
         rayleigh=(float(alpha), float(beta)),
         rayleigh_given=rayleigh is not None,
+    )
+
+
+FAMILY_ANCHORS = (0.578125, 0.875, 0.984375, 0.999875)
+"""Losses ``s`` at which :func:`stiffness_family` solves the damaged bridge exactly
+for its reduced basis (those of Sinha cracks 0.25, 0.5, 0.75 and 0.95 deep)."""
+FAMILY_STEP_TOLERANCE = 1e-3
+"""Largest change (mass norm) of a mode by one Rayleigh-quotient step for which the
+step is taken as converged: the step's error is cubic in the change."""
+
+
+@dataclass(frozen=True, eq=False)
+class StiffnessFamily:
+    """The bridges of stiffness ``K(s) = K0 - s T`` and mass ``M`` (``0 <= s < 1``):
+    every depth of one crack (``s`` its loss, :attr:`bdpd.damage.SinhaCrack.loss`).
+
+    Made by :func:`stiffness_family` from what does not depend on ``s``; its
+    :meth:`modes` solve one ``s`` exactly (to round-off) at a fraction of a dense
+    eigen-analysis. Everything here is a deterministic function of the healthy bridge
+    and the crack's shape, so the modes of one ``s`` do not depend on which other
+    ``s`` were solved before.
+    """
+
+    stiffness: np.ndarray = field(repr=False)
+    change: np.ndarray = field(repr=False)
+    mass: np.ndarray = field(repr=False)
+    modes: int
+    bandwidth: int
+    basis: np.ndarray = field(repr=False)
+    basis_stiffness: np.ndarray = field(repr=False)
+    basis_change: np.ndarray = field(repr=False)
+    bands: tuple = field(repr=False)
+    sparse: tuple = field(repr=False)
+
+    def stiffness_at(self, s: float) -> np.ndarray:
+        """``K0 - s T`` (dense, free DOFs)."""
+        return self.stiffness - s * self.change
+
+    def solve(self, s: float) -> tuple[np.ndarray, np.ndarray]:
+        """The :attr:`modes` lowest eigenpairs of ``(K0 - s T) phi = lam M phi``.
+
+        Rayleigh-Ritz in the reduced basis (the exact modes at ``s = 0`` and at
+        :data:`FAMILY_ANCHORS`, mass-orthonormalised and truncated to its leading
+        ``2 modes`` directions) gives every mode to ~1e-5; one step of Rayleigh
+        quotient iteration per mode (the shifted systems solved together as one
+        banded system) and a Rayleigh-Ritz on the refined vectors make the error
+        cubic in that, i.e. round-off. A step that changes a mode by more than
+        :data:`FAMILY_STEP_TOLERANCE` is repeated (at most twice), then the dense
+        solver (:func:`lowest_modes`) is used.
+
+        Returns ``lam`` [rad2 s-2] ascending and the mass-normalised shapes, as
+        :func:`lowest_modes`.
+        """
+        s = float(s)
+        lam, y = scipy.linalg.eigh(
+            self.basis_stiffness - s * self.basis_change,
+            check_finite=False,
+            driver="evd",
+        )
+        lam, x = lam[: self.modes], self.basis @ y[:, : self.modes]
+        mx = self._mass @ x
+        for _ in range(3):
+            step = self._refine(s, lam, mx)
+            if step is None:
+                break
+            lam1, x1, mx1 = step
+            sign = np.where(np.einsum("ij,ij->j", x1, mx) < 0, -1.0, 1.0)
+            x1, mx1 = x1 * sign, mx1 * sign
+            change = np.sqrt(np.max(np.einsum("ij,ij->j", x1 - x, mx1 - mx)))
+            lam, x, mx = lam1, x1, mx1
+            if change <= FAMILY_STEP_TOLERANCE:
+                return lam, x
+        return lowest_modes(self.stiffness_at(s), self.mass, self.modes)
+
+    def _refine(self, s, lam, mx):
+        """One Rayleigh-quotient step for every mode (shifts ``lam``, vectors with
+        ``M x = mx``), then Rayleigh-Ritz on them: (lam, x, M x), or None if the
+        step failed (a singular shifted system, a non-positive Ritz value)."""
+        kb, tb, mb = self.bands
+        n, m, bw = self.stiffness.shape[0], self.modes, self.bandwidth
+        # the m shifted systems as one block-diagonal band matrix (LAPACK storage,
+        # column-major: block i holds columns i n .. (i + 1) n - 1)
+        ab = np.empty((3 * bw + 1, n, m), order="F")
+        ab[bw:] = (kb - s * tb)[:, :, None] - mb[:, :, None] * lam[None, None, :]
+        _, _, y, info = scipy.linalg.lapack.dgbsv(
+            bw,
+            bw,
+            ab.reshape((3 * bw + 1, n * m), order="F"),
+            mx.ravel(order="F"),
+            overwrite_ab=1,
+            overwrite_b=1,
+        )
+        y = y.reshape((n, m), order="F")
+        if info != 0 or not np.all(np.isfinite(y)):  # a shift on an eigenvalue
+            return None
+        my = self._mass @ y
+        scale = 1.0 / np.sqrt(np.einsum("ij,ij->j", y, my))
+        y, my = y * scale, my * scale
+        yc = y[self._crack_dofs]
+        kr = y.T @ (self._stiffness @ y) - s * (yc.T @ (self._crack_change @ yc))
+        mr = y.T @ my
+        mu, z = scipy.linalg.eigh(
+            0.5 * (mr + mr.T), 0.5 * (kr + kr.T), check_finite=False
+        )
+        if mu[0] <= 0:
+            return None
+        mu, z = mu[::-1], z[:, ::-1] / np.sqrt(mu[::-1])  # flexibility form
+        return 1.0 / mu, y @ z, my @ z
+
+    @property
+    def _mass(self) -> scipy.sparse.csr_matrix:
+        return self.sparse[0]
+
+    @property
+    def _stiffness(self) -> scipy.sparse.csr_matrix:
+        return self.sparse[1]
+
+    @property
+    def _crack_dofs(self) -> np.ndarray:
+        return self.sparse[2]
+
+    @property
+    def _crack_change(self) -> np.ndarray:
+        return self.sparse[3]
+
+
+def _bandwidth(*matrices: np.ndarray) -> int:
+    """Largest ``|i - j|`` of a nonzero entry of any of the square ``matrices``."""
+    i, j = np.nonzero(np.any([a != 0 for a in matrices], axis=0))
+    return int(np.max(np.abs(i - j))) if i.size else 0
+
+
+def _band(a: np.ndarray, bw: int) -> np.ndarray:
+    """The diagonals ``-bw .. bw`` of ``a`` in LAPACK general band storage
+    (``ab[bw + i - j, j] = a[i, j]``), shape (2 bw + 1, n)."""
+    n = a.shape[0]
+    ab = np.zeros((2 * bw + 1, n))
+    for k in range(-bw, bw + 1):
+        if k >= 0:
+            ab[bw - k, k:] = np.diagonal(a, k)
+        else:
+            ab[bw - k, : n + k] = np.diagonal(a, k)
+    return ab
+
+
+def stiffness_family(
+    stiffness: np.ndarray,
+    change: np.ndarray,
+    mass: np.ndarray,
+    *,
+    modes: int,
+    healthy: tuple[np.ndarray, np.ndarray] | None = None,
+) -> StiffnessFamily:
+    """Prepare the eigen-analysis of the bridges ``K0 - s T`` (:class:`StiffnessFamily`).
+
+    Parameters
+    ----------
+    stiffness, change, mass : ndarray (n, n)
+        ``K0`` (the healthy bridge), ``T`` (:func:`bdpd.beam.stiffness_change` of the
+        crack's taper) and ``M``, dense over the free DOFs.
+    modes : int
+        Modes to solve for, ``modes <= n``.
+    healthy : (lam, phi), optional
+        The healthy bridge's lowest ``modes`` eigenpairs, if already known
+        (:func:`lowest_modes` of ``K0``, ``M``).
+
+    The reduced basis is made of the exact modes (:func:`lowest_modes`) at ``s = 0``
+    and at :data:`FAMILY_ANCHORS`: a few dense eigen-analyses, once per crack shape.
+    """
+    n = stiffness.shape[0]
+    modes = _checks.positive_int("modes", modes)
+    if modes > n:
+        raise ValueError(f"modes must be <= the number of free DOFs ({n}), got {modes}")
+    snaps = [(healthy or lowest_modes(stiffness, mass, modes))[1]]
+    snaps += [
+        lowest_modes(stiffness - s * change, mass, modes)[1] for s in FAMILY_ANCHORS
+    ]
+    # mass-orthonormal principal directions of the snapshots: M = L L^T, SVD of L^T V
+    chol = np.linalg.cholesky(mass)
+    u, _, _ = np.linalg.svd(chol.T @ np.hstack(snaps), full_matrices=False)
+    r = min(2 * modes, n, u.shape[1])
+    basis = scipy.linalg.solve_triangular(chol.T, u[:, :r], lower=False)
+    a0 = basis.T @ stiffness @ basis
+    a1 = basis.T @ change @ basis
+    bw = _bandwidth(stiffness, change, mass)
+    dofs = np.flatnonzero(np.any(change != 0, axis=0))
+    return StiffnessFamily(
+        stiffness=stiffness,
+        change=change,
+        mass=mass,
+        modes=modes,
+        bandwidth=bw,
+        basis=basis,
+        basis_stiffness=0.5 * (a0 + a0.T),
+        basis_change=0.5 * (a1 + a1.T),
+        bands=tuple(_band(a, bw) for a in (stiffness, change, mass)),
+        sparse=(
+            scipy.sparse.csr_matrix(mass),
+            scipy.sparse.csr_matrix(stiffness),
+            dofs,
+            change[np.ix_(dofs, dofs)],
+        ),
     )

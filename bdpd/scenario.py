@@ -51,7 +51,13 @@ from bdpd.registration import Registration, register
 from bdpd.road import Carpet, SmoothProfile, iso8608_carpet, iso8608_profile
 from bdpd.simulation import beam_damage
 from bdpd.vbi import AxleCrossing, Crossing, axle_crossing, crossing, simulate_pass
-from bdpd.vbi.batch import ModalPath, modal_path, simulate_batch, static_flexibility
+from bdpd.vbi.batch import (
+    ModalPath,
+    modal_path,
+    simulate_batch,
+    static_flexibility,
+    wheel_rows,
+)
 from bdpd.vbi.kinematics import pass_kinematics
 from bdpd.vehicle import (
     PROPERTY_NAMES,
@@ -496,6 +502,8 @@ class ModelCache:
     _passes: dict = field(default_factory=dict)
     _bridges: dict = field(default_factory=dict)
     _paths: dict = field(default_factory=dict)
+    _families: dict = field(default_factory=dict)
+    _wheels: dict = field(default_factory=dict)
 
     def forward(
         self, s: Mapping, *, damaged: bool, y: float, carpet, vehicle: QuarterCar
@@ -546,21 +554,61 @@ class ModelCache:
         key = _crossing_key(s, damaged=damaged, track=y if plate else None)
         if key in self._paths:
             value = self._paths.pop(key)
+        elif damaged and cracked_family(s):
+            value = self._cracked_path(s)
         else:
             bridge, flex = self.bridge(s, damaged=damaged)
             value = modal_path(
                 bridge,
-                speed=s["vehicle"]["speed"],
-                approach=s["road"]["approach"],
-                dt=s["measurement"]["dt"],
+                **_path_keywords(s),
                 track=y if plate else None,
-                acceleration=s["vehicle"]["acceleration"],
-                exit=s["road"]["exit"],
                 flexibility=flex,
             )
         self._paths[key] = value
         while len(self._paths) > 16 * self.max_size:
             self._paths.pop(next(iter(self._paths)))
+        return value
+
+    def _cracked_path(self, s: Mapping) -> ModalPath:
+        """The wheel path over the cracked beam of ``s`` from its crack's family
+        (:mod:`bdpd.cracked_bridge`): the healthy bridge's wheel rows and static
+        flexibility along them, the damaged modes and flexibility of this depth."""
+        family = self.cracked(s)
+        key = (_crossing_key(s, damaged=False, track=None), _family_key(s))
+        if key in self._wheels:
+            wheel, static = self._wheels.pop(key)
+        else:
+            wheel = wheel_rows(family.healthy, **_path_keywords(s))
+            static = family.static_path(wheel.rows)
+        self._wheels[key] = (wheel, static)
+        while len(self._wheels) > self.max_size:
+            self._wheels.pop(next(iter(self._wheels)))
+        depth = s["damage"]["depth"]
+        return modal_path(
+            family.bridge(depth),
+            **_path_keywords(s),
+            wheel=wheel,
+            static=family.flexibility(static, depth),
+        )
+
+    def cracked(self, s: Mapping):
+        """The :class:`bdpd.cracked_bridge.CrackedBridges` of the scenario's crack
+        (every depth), cached by the bridge and the crack's shape."""
+        from bdpd.cracked_bridge import cracked_bridges
+
+        key = _family_key(s)
+        if key in self._families:
+            value = self._families.pop(key)
+        else:
+            healthy, _ = self.bridge(s, damaged=False)
+            value = cracked_bridges(
+                healthy,
+                _crack(s, depth=0.5),
+                damaged_damping=s["bridge"]["damaged_damping"],
+            )
+        self._families[key] = value
+        while len(self._families) > self.max_size:
+            self._families.pop(next(iter(self._families)))
         return value
 
     def bridge(self, s: Mapping, *, damaged: bool):
@@ -596,6 +644,36 @@ class ModelCache:
         while len(self._store) > self.max_size:
             self._store.pop(next(iter(self._store)))
         return value
+
+
+def _path_keywords(s: Mapping) -> dict:
+    """The kinematics keywords of :func:`bdpd.vbi.batch.modal_path` of a scenario."""
+    return {
+        "speed": s["vehicle"]["speed"],
+        "approach": s["road"]["approach"],
+        "dt": s["measurement"]["dt"],
+        "acceleration": s["vehicle"]["acceleration"],
+        "exit": s["road"]["exit"],
+    }
+
+
+def cracked_family(s: Mapping) -> bool:
+    """Whether the scenario's damaged bridge comes from its crack's family
+    (:meth:`ModelCache.cracked`) on the batched path: a crack (no bearing damage) in
+    a beam that keeps fewer than half its DOFs' modes (the reduced basis has twice
+    the kept modes: it must be smaller than the model)."""
+    b, d = s["bridge"], s["damage"]
+    if b["model"] != "beam" or d["depth"] <= 0 or d["bearing"] is not None:
+        return False
+    return b["modes"] is not None and 4 * b["modes"] < 2 * (b["elements"] + 1)
+
+
+def _family_key(s: Mapping) -> tuple:
+    """Hashable key of a crack's family: the bridge and the damage but its depth."""
+    return (
+        tuple(sorted((k, str(v)) for k, v in s["bridge"].items())),
+        tuple(sorted((k, str(v)) for k, v in s["damage"].items() if k != "depth")),
+    )
 
 
 def _vehicle_key(vehicle) -> tuple:
@@ -750,15 +828,7 @@ def bridge_fe(s: Mapping, *, damaged: bool) -> BridgeFE:
             )
         sup = supports(s)
         explicit = explicit_section(s)
-        h = explicit.get("section_depth", table2_section(b["span"]).depth)
-        damage = beam_damage(  # on a simple span: the paper's crack at damage.at L
-            span=b["span"],
-            depth=depth,
-            at=d["at"],
-            supports=sup,
-            damage_span=d["span"],
-            section_depth=h[d["span"] - 1] if isinstance(h, list) else h,
-        )
+        damage = _crack(s, depth=depth)
         if damaged and d["bearing"] is not None:
             sup = damaged_bearing(
                 supports(s, simple=True),
@@ -791,6 +861,21 @@ def bridge_fe(s: Mapping, *, damaged: bool) -> BridgeFE:
             **_material(s),
         )
     return fe
+
+
+def _crack(s: Mapping, *, depth: float):
+    """The beam's crack ``depth`` deep (None for 0): on a simple span the paper's crack
+    at ``damage.at`` L, on a continuous beam in span ``damage.span``."""
+    b, d = s["bridge"], s["damage"]
+    h = explicit_section(s).get("section_depth", table2_section(b["span"]).depth)
+    return beam_damage(
+        span=b["span"],
+        depth=depth,
+        at=d["at"],
+        supports=supports(s),
+        damage_span=d["span"],
+        section_depth=h[d["span"] - 1] if isinstance(h, list) else h,
+    )
 
 
 def build_crossing(

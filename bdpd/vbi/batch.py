@@ -35,6 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg
 import scipy.signal
+import scipy.sparse
 
 from bdpd.modal import ModalBridge
 from bdpd.newmark import integrator
@@ -122,30 +123,41 @@ def modal_path(
     acceleration: float = 0.0,
     exit: float = 0.0,
     flexibility: np.ndarray | None = None,
+    wheel: WheelRows | None = None,
+    static: np.ndarray | None = None,
 ) -> ModalPath:
     """The wheel path of a pass over ``bridge`` (keywords as :func:`bdpd.vbi.crossing`).
 
     ``flexibility`` is :func:`static_flexibility` of the bridge, computed if not
-    given (pass it when sampling many tracks of one bridge).
+    given (pass it when sampling many tracks of one bridge). ``wheel``
+    (:func:`wheel_rows` of the same keywords on a bridge of the same FE mesh) and
+    ``static`` (``diag(N K^-1 N^T)`` [m N-1] on those rows: the static flexibility of
+    the whole bridge under the wheel, e.g.
+    :meth:`bdpd.cracked_bridge.CrackedBridges.flexibility`) replace both when given:
+    the static correction is then ``static - |phi|^2 / omega^2``.
     """
-    t, x, first, nb = crossing_kinematics(
-        bridge,
-        speed=speed,
-        approach=approach,
-        dt=dt,
-        acceleration=acceleration,
-        exit=exit,
-    )
-    n_wheel = bridge.fe.interpolation(x[first : first + nb], track)
+    if wheel is None:
+        wheel = wheel_rows(
+            bridge,
+            speed=speed,
+            approach=approach,
+            dt=dt,
+            track=track,
+            acceleration=acceleration,
+            exit=exit,
+        )
+    t, x, first, n_wheel = wheel.time, wheel.x, wheel.first_on_bridge, wheel.rows
     phi = np.ascontiguousarray(n_wheel @ bridge.shapes)
     w, h0 = modal_step(bridge.omega, bridge.zeta, dt)
     diagonal = (phi * phi) @ h0[0]
-    if bridge.truncated:
+    if bridge.truncated and static is not None:
+        diagonal = diagonal + (static - (phi * phi) @ (1.0 / bridge.omega**2))
+    elif bridge.truncated:
         flex = static_flexibility(bridge) if flexibility is None else flexibility
         diagonal = (
             diagonal + np.asarray(n_wheel.multiply(n_wheel @ flex).sum(axis=1))[:, 0]
         )
-    for a in (t, x, phi, diagonal):
+    for a in (phi, diagonal):
         a.flags.writeable = False
     return ModalPath(
         bridge=bridge,
@@ -157,8 +169,45 @@ def modal_path(
         diagonal=diagonal,
         step=w,
         h0=h0,
-        track=track,
+        track=wheel.track,
     )
+
+
+@dataclass(frozen=True, eq=False)
+class WheelRows:
+    """The kinematics of a pass and the FE interpolation rows under the wheel: what
+    :func:`modal_path` needs of the path, shared by every bridge of one FE mesh."""
+
+    time: np.ndarray = field(repr=False)
+    x: np.ndarray = field(repr=False)
+    first_on_bridge: int
+    rows: scipy.sparse.csr_matrix = field(repr=False)
+    track: float | None = None
+
+
+def wheel_rows(
+    bridge: ModalBridge,
+    *,
+    speed: float | None = None,
+    approach: float,
+    dt: float,
+    track: float | None = None,
+    acceleration: float = 0.0,
+    exit: float = 0.0,
+) -> WheelRows:
+    """:class:`WheelRows` of a pass over ``bridge`` (keywords as :func:`modal_path`)."""
+    t, x, first, nb = crossing_kinematics(
+        bridge,
+        speed=speed,
+        approach=approach,
+        dt=dt,
+        acceleration=acceleration,
+        exit=exit,
+    )
+    for a in (t, x):
+        a.flags.writeable = False
+    rows = bridge.fe.interpolation(x[first : first + nb], track)
+    return WheelRows(time=t, x=x, first_on_bridge=first, rows=rows, track=track)
 
 
 @dataclass(frozen=True, eq=False)
@@ -433,6 +482,8 @@ __all__ = [
     "BatchPasses",
     "ModalPath",
     "modal_path",
+    "wheel_rows",
+    "WheelRows",
     "rigid_road_batch",
     "simulate_batch",
     "static_flexibility",
