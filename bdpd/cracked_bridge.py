@@ -10,9 +10,9 @@ half length) is prepared once (:func:`cracked_bridges`); a new depth then costs
   points as :func:`bdpd.beam.beam_model`, to round-off);
 * its lowest modes: :meth:`bdpd.modal.StiffnessFamily.solve` (Rayleigh-Ritz in a
   reduced basis, one Rayleigh-quotient step, Rayleigh-Ritz: exact to round-off);
-* its static flexibility under the wheel, ``diag(N K_d^-1 N^T)``, by the block
+* its ``K_d^-1`` (the static correction of the truncated modes), by the block
   inverse on the crack's DOFs (the rest of the bridge is healthy: its part is
-  prepared once, :class:`StaticPath`), instead of a dense inverse per depth.
+  prepared once), instead of a dense inversion per depth.
 
 The full build (:func:`bdpd.scenario.build_bridge`) stays the reference: a bridge here
 equals it to round-off (tested on the wheel path's displacement, the frequencies and the
@@ -26,7 +26,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg
-import scipy.sparse
 
 from bdpd.beam import BeamModel, stiffness_change
 from bdpd.damage import SinhaCrack
@@ -85,47 +84,32 @@ class CrackedBridges:
             rayleigh=(
                 self.healthy.rayleigh if self.damaged_damping == "healthy" else None
             ),
+            stiffness_inverse=self.stiffness_inverse(depth),
         )
 
-    def static_path(self, rows: scipy.sparse.csr_matrix) -> StaticPath:
-        """What :meth:`flexibility` needs of the wheel rows ``rows``
-        (``fe.interpolation`` at the wheel positions), for every depth."""
-        c, r = self.crack_dofs, self.rest_dofs
-        n_r, n_c = rows[:, r], rows[:, c].toarray()
-        healthy = np.asarray(n_r.multiply(n_r @ self.rest_inverse).sum(axis=1))
-        return StaticPath(
-            rest=healthy.ravel(),
-            crack=np.ascontiguousarray((n_c - n_r @ self.rest_coupling).T),
-        )
+    def stiffness_inverse(self, depth: float) -> np.ndarray:
+        """``K_d^-1`` [m N-1 ...] of the bridge with the crack ``depth`` deep.
 
-    def flexibility(self, path: StaticPath, depth: float) -> np.ndarray:
-        """``diag(N K_d^-1 N^T)`` [m N-1] along the wheel path of ``path``: the static
-        displacement under the wheel per unit force there, of the whole bridge.
-
-        Block inverse on the crack's DOFs ``c`` and the rest ``r`` (where ``K_d`` is
-        the healthy ``K0``): with ``Y = K_rr^-1 K_rc`` and the Schur complement ``S =
-        K_cc - K_cr Y - s T_cc`` (``s`` the loss), ``N K_d^-1 N^T = N_r K_rr^-1 N_r^T
-        + V S^-1 V^T``, ``V = N_c - N_r Y``: per depth, one Cholesky factorisation of
-        the size of the crack's DOFs, and a sum of squares.
+        Block inverse on the crack's DOFs ``c`` and the rest ``r``, where ``K_d`` is
+        the healthy ``K0``: with ``Y = K_rr^-1 K_rc`` and the Schur complement ``S =
+        K_cc - K_cr Y - s T_cc`` (``s`` the loss), ``K_d^-1 = [[K_rr^-1 + Y S^-1 Y^T,
+        -Y S^-1], [-S^-1 Y^T, S^-1]]``: per depth, the inverse of ``S`` (the size of
+        the crack's DOFs) and products, no factorisation of ``K_d``.
         """
         s = dataclasses.replace(self.crack, depth=float(depth)).loss
-        c = self.crack_dofs
-        chol = np.linalg.cholesky(self.schur - s * self.family.change[np.ix_(c, c)])
-        w = scipy.linalg.solve_triangular(chol, path.crack, lower=True)
-        return path.rest + np.einsum("ij,ij->j", w, w)
-
-
-@dataclass(frozen=True, eq=False)
-class StaticPath:
-    """The healthy bridge's static flexibility along one wheel path, split on the
-    crack's DOFs (:meth:`CrackedBridges.flexibility`).
-
-    ``rest`` (nb,): ``diag(N_r K_rr^-1 N_r^T)`` [m N-1]; ``crack`` (c, nb): ``(N_c -
-    N_r K_rr^-1 K_rc)^T``.
-    """
-
-    rest: np.ndarray = field(repr=False)
-    crack: np.ndarray = field(repr=False)
+        c, r = self.crack_dofs, self.rest_dofs
+        s_inv = scipy.linalg.cho_solve(
+            scipy.linalg.cho_factor(self.schur - s * self.family.change[np.ix_(c, c)]),
+            np.eye(c.size),
+        )
+        s_inv = 0.5 * (s_inv + s_inv.T)
+        ys = self.rest_coupling @ s_inv
+        out = np.empty_like(self.family.stiffness)
+        out[np.ix_(r, r)] = self.rest_inverse + ys @ self.rest_coupling.T
+        out[np.ix_(r, c)] = -ys
+        out[np.ix_(c, r)] = -ys.T
+        out[np.ix_(c, c)] = s_inv
+        return out
 
 
 def cracked_bridges(

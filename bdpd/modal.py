@@ -80,6 +80,8 @@ class ModalBridge:
     rayleigh_given : bool
         True when alpha, beta were given (e.g. the healthy bridge's, kept for the
         damaged one) rather than fitted on this bridge's modes 1 and 2.
+    stiffness_inverse : ndarray or None
+        ``K^-1`` of ``fe`` if known (:meth:`flexibility`).
     """
 
     fe: BridgeFE
@@ -89,6 +91,15 @@ class ModalBridge:
     zeta: np.ndarray = field(repr=False)
     rayleigh: tuple[float, float]
     rayleigh_given: bool = False
+    stiffness_inverse: np.ndarray | None = field(default=None, repr=False)
+
+    def flexibility(self) -> np.ndarray:
+        """``K^-1`` [m N-1 ...] over the free DOFs: :attr:`stiffness_inverse` if it was
+        given (e.g. by :mod:`bdpd.cracked_bridge`), else a dense inverse of
+        ``fe.stiffness``. Every static correction of the truncated modes uses this."""
+        if self.stiffness_inverse is not None:
+            return self.stiffness_inverse
+        return scipy.linalg.inv(self.fe.stiffness, check_finite=False)
 
     @property
     def length(self) -> float:
@@ -131,8 +142,9 @@ class ModalBridge:
             wheel to the probe: the exact quasi-static response of the truncated modes
             (modal acceleration method).
         """
-        kinv = scipy.linalg.inv(self.fe.stiffness, check_finite=False)
-        nk = np.asarray(n @ kinv)  # (nx, dof): displacement field per unit wheel force
+        nk = np.asarray(
+            n @ self.flexibility()
+        )  # (nx, dof): displacement field per unit wheel force
         phi_x = np.asarray(n @ self.shapes)  # (nx, m)
         phi_p = np.asarray(n_p @ self.shapes)[0]
         inv_w2 = 1.0 / self.omega**2
@@ -226,10 +238,12 @@ def modal_from(
     *,
     damping_ratio: float,
     rayleigh: tuple[float, float] | None = None,
+    stiffness_inverse: np.ndarray | None = None,
 ) -> ModalBridge:
     """The :class:`ModalBridge` of ``fe`` with eigenvalues ``lam`` [rad2 s-2]
     (ascending) and mass-normalised shapes ``phi``: Rayleigh damping as
-    :func:`modal_bridge` (fitted on modes 1 and 2 unless ``rayleigh`` is given)."""
+    :func:`modal_bridge` (fitted on modes 1 and 2 unless ``rayleigh`` is given);
+    ``stiffness_inverse`` as :class:`ModalBridge`."""
     omega = np.sqrt(lam)
     if rayleigh is not None:
         alpha, beta = (
@@ -251,6 +265,7 @@ def modal_from(
         zeta=zeta,
         rayleigh=(float(alpha), float(beta)),
         rayleigh_given=rayleigh is not None,
+        stiffness_inverse=stiffness_inverse,
     )
 
 

@@ -489,6 +489,10 @@ def wheel_position(s: Mapping, which: str) -> float:
     return s["road"]["track"] * deck_width(s) + s["wander"][which]
 
 
+_UNSET = object()
+"""A cache entry not computed yet."""
+
+
 @dataclass(eq=False)
 class ModelCache:
     """Bridge crossings reused between pairs that share a bridge, damage and run.
@@ -570,26 +574,19 @@ class ModelCache:
         return value
 
     def _cracked_path(self, s: Mapping) -> ModalPath:
-        """The wheel path over the cracked beam of ``s`` from its crack's family
-        (:mod:`bdpd.cracked_bridge`): the healthy bridge's wheel rows and static
-        flexibility along them, the damaged modes and flexibility of this depth."""
-        family = self.cracked(s)
+        """The wheel path over the cracked beam of ``s``: its bridge from the crack's
+        family (:meth:`bridge`), the kinematics and interpolation rows of the healthy
+        bridge's (the same mesh)."""
         key = (_crossing_key(s, damaged=False, track=None), _family_key(s))
         if key in self._wheels:
-            wheel, static = self._wheels.pop(key)
+            wheel = self._wheels.pop(key)
         else:
-            wheel = wheel_rows(family.healthy, **_path_keywords(s))
-            static = family.static_path(wheel.rows)
-        self._wheels[key] = (wheel, static)
+            wheel = wheel_rows(self.cracked(s).healthy, **_path_keywords(s))
+        self._wheels[key] = wheel
         while len(self._wheels) > self.max_size:
             self._wheels.pop(next(iter(self._wheels)))
-        depth = s["damage"]["depth"]
-        return modal_path(
-            family.bridge(depth),
-            **_path_keywords(s),
-            wheel=wheel,
-            static=family.flexibility(static, depth),
-        )
+        bridge, flex = self.bridge(s, damaged=True)
+        return modal_path(bridge, **_path_keywords(s), wheel=wheel, flexibility=flex)
 
     def cracked(self, s: Mapping):
         """The :class:`bdpd.cracked_bridge.CrackedBridges` of the scenario's crack
@@ -600,7 +597,7 @@ class ModelCache:
         if key in self._families:
             value = self._families.pop(key)
         else:
-            healthy, _ = self.bridge(s, damaged=False)
+            healthy, _ = self.bridge(s, damaged=False, flexibility=False)
             value = cracked_bridges(
                 healthy,
                 _crack(s, depth=0.5),
@@ -611,18 +608,27 @@ class ModelCache:
             self._families.pop(next(iter(self._families)))
         return value
 
-    def bridge(self, s: Mapping, *, damaged: bool):
-        """(ModalBridge, its static flexibility or None) of the scenario, cached."""
+    def bridge(self, s: Mapping, *, damaged: bool, flexibility: bool = True):
+        """(ModalBridge, its static flexibility or None) of the scenario, cached; the
+        flexibility (:func:`bdpd.vbi.batch.static_flexibility`) only if asked for
+        (then cached too).
+
+        A cracked beam's comes from its crack's family (:meth:`cracked`, equal to
+        :func:`build_bridge` to round-off at a fraction of its cost), so the batched
+        and the per-pass paths of a pair see the same bridge."""
         key = _crossing_key(s, damaged=damaged, track=None)
         if key in self._bridges:
             value = self._bridges.pop(key)
+        elif damaged and cracked_family(s):
+            value = [self.cracked(s).bridge(s["damage"]["depth"]), _UNSET]
         else:
-            bridge = build_bridge(s, damaged=damaged)
-            value = (bridge, static_flexibility(bridge))
+            value = [build_bridge(s, damaged=damaged), _UNSET]
+        if flexibility and value[1] is _UNSET:
+            value[1] = static_flexibility(value[0])
         self._bridges[key] = value
         while len(self._bridges) > self.max_size:
             self._bridges.pop(next(iter(self._bridges)))
-        return value
+        return value[0], (None if value[1] is _UNSET else value[1])
 
     def crossing(
         self,
@@ -638,7 +644,11 @@ class ModelCache:
             value = self._store.pop(key)
         else:
             value = build_crossing(
-                s, damaged=damaged, track=track, axle_spacing=axle_spacing
+                s,
+                damaged=damaged,
+                track=track,
+                axle_spacing=axle_spacing,
+                bridge=self.bridge(s, damaged=damaged, flexibility=False)[0],
             )
         self._store[key] = value
         while len(self._store) > self.max_size:
@@ -884,16 +894,20 @@ def build_crossing(
     damaged: bool,
     track: float | None,
     axle_spacing: tuple | None = None,
+    bridge: ModalBridge | None = None,
 ) -> Crossing | AxleCrossing:
     """Healthy or damaged bridge of the scenario, prepared for its passes.
 
     ``axle_spacing`` [m behind the first axle]: the crossing of a multi-axle vehicle
     (:func:`bdpd.vbi.axle_crossing`); None: the quarter car's
-    (:func:`bdpd.vbi.crossing`).
+    (:func:`bdpd.vbi.crossing`). ``bridge``: the scenario's bridge if already built
+    (:meth:`ModelCache.bridge`), else :func:`build_bridge`.
     """
+    if bridge is None:
+        bridge = build_bridge(s, damaged=damaged)
     if axle_spacing is not None:
         return axle_crossing(
-            build_bridge(s, damaged=damaged),
+            bridge,
             axle_spacing,
             speed=s["vehicle"]["speed"],
             approach=s["road"]["approach"],
@@ -903,7 +917,7 @@ def build_crossing(
             exit=s["road"]["exit"],
         )
     return crossing(
-        build_bridge(s, damaged=damaged),
+        bridge,
         speed=s["vehicle"]["speed"],
         approach=s["road"]["approach"],
         dt=s["measurement"]["dt"],

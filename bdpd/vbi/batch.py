@@ -109,8 +109,7 @@ def static_flexibility(bridge: ModalBridge) -> np.ndarray | None:
     are kept): computed once per bridge, sampled for every wheel path."""
     if not bridge.truncated:
         return None
-    kinv = scipy.linalg.inv(bridge.fe.stiffness, check_finite=False)
-    return kinv - (bridge.shapes / bridge.omega**2) @ bridge.shapes.T
+    return bridge.flexibility() - (bridge.shapes / bridge.omega**2) @ bridge.shapes.T
 
 
 def modal_path(
@@ -124,17 +123,13 @@ def modal_path(
     exit: float = 0.0,
     flexibility: np.ndarray | None = None,
     wheel: WheelRows | None = None,
-    static: np.ndarray | None = None,
 ) -> ModalPath:
     """The wheel path of a pass over ``bridge`` (keywords as :func:`bdpd.vbi.crossing`).
 
     ``flexibility`` is :func:`static_flexibility` of the bridge, computed if not
     given (pass it when sampling many tracks of one bridge). ``wheel``
-    (:func:`wheel_rows` of the same keywords on a bridge of the same FE mesh) and
-    ``static`` (``diag(N K^-1 N^T)`` [m N-1] on those rows: the static flexibility of
-    the whole bridge under the wheel, e.g.
-    :meth:`bdpd.cracked_bridge.CrackedBridges.flexibility`) replace both when given:
-    the static correction is then ``static - |phi|^2 / omega^2``.
+    (:func:`wheel_rows` of the same keywords and track on a bridge of the same FE
+    mesh) saves the kinematics and the interpolation rows.
     """
     if wheel is None:
         wheel = wheel_rows(
@@ -150,9 +145,7 @@ def modal_path(
     phi = np.ascontiguousarray(n_wheel @ bridge.shapes)
     w, h0 = modal_step(bridge.omega, bridge.zeta, dt)
     diagonal = (phi * phi) @ h0[0]
-    if bridge.truncated and static is not None:
-        diagonal = diagonal + (static - (phi * phi) @ (1.0 / bridge.omega**2))
-    elif bridge.truncated:
+    if bridge.truncated:
         flex = static_flexibility(bridge) if flexibility is None else flexibility
         diagonal = (
             diagonal + np.asarray(n_wheel.multiply(n_wheel @ flex).sum(axis=1))[:, 0]

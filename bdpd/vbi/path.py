@@ -86,8 +86,7 @@ def residual_flexibility(
     res_probe : ndarray (steps, axles)
         The same from each axle to the probe.
     """
-    kinv = scipy.linalg.inv(bridge.fe.stiffness, check_finite=False)
-    flex = kinv - (bridge.shapes / bridge.omega**2) @ bridge.shapes.T
+    flex = bridge.flexibility() - (bridge.shapes / bridge.omega**2) @ bridge.shapes.T
     steps = rows.shape[0] // axles
     res = np.empty((steps, axles, axles))
     fp = np.asarray(probe @ flex).ravel()
