@@ -58,6 +58,7 @@ class CrackedBridges:
     rest_inverse: np.ndarray = field(repr=False)
     rest_coupling: np.ndarray = field(repr=False)
     schur: np.ndarray = field(repr=False)
+    unpermute: np.ndarray = field(repr=False)
 
     def fe(self, depth: float) -> BeamModel:
         """The FE model of the bridge with the crack ``depth`` deep (0 < depth < 1)."""
@@ -97,19 +98,18 @@ class CrackedBridges:
         the crack's DOFs) and products, no factorisation of ``K_d``.
         """
         s = dataclasses.replace(self.crack, depth=float(depth)).loss
-        c, r = self.crack_dofs, self.rest_dofs
+        c = self.crack_dofs
         s_inv = scipy.linalg.cho_solve(
             scipy.linalg.cho_factor(self.schur - s * self.family.change[np.ix_(c, c)]),
             np.eye(c.size),
         )
         s_inv = 0.5 * (s_inv + s_inv.T)
         ys = self.rest_coupling @ s_inv
-        out = np.empty_like(self.family.stiffness)
-        out[np.ix_(r, r)] = self.rest_inverse + ys @ self.rest_coupling.T
-        out[np.ix_(r, c)] = -ys
-        out[np.ix_(c, r)] = -ys.T
-        out[np.ix_(c, c)] = s_inv
-        return out
+        blocks = np.block(
+            [[self.rest_inverse + ys @ self.rest_coupling.T, -ys], [-ys.T, s_inv]]
+        )  # in the order (r, c)
+        back = self.unpermute
+        return blocks[back][:, back]
 
 
 def cracked_bridges(
@@ -162,4 +162,5 @@ def cracked_bridges(
         rest_inverse=0.5 * (rest_inverse + rest_inverse.T),
         rest_coupling=coupling,
         schur=0.5 * (schur + schur.T),
+        unpermute=np.argsort(np.concatenate([r, c])),
     )

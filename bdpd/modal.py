@@ -211,9 +211,12 @@ def lowest_modes(
     """
     n = stiffness.shape[0]
     # The flexibility form M phi = mu K phi, mu = 1 / omega^2: the low modes are its
-    # largest eigenvalues, which a dense solver gets to full relative precision; the
-    # stiffness form K phi = lam M phi gets its smallest ones only to ~cond(K) eps
-    # (~1e-8 relative for the 100-element beam, changing with the BLAS threads).
+    # largest eigenvalues, which a dense solver gets to high relative precision (for
+    # the 100-element beam ~3e-10 on mode 1, the Cholesky factor of K being common
+    # to every driver: its shape's Rayleigh quotient summed as EI kappa^2 over the
+    # Gauss points differs by that); the stiffness form K phi = lam M phi gets its
+    # smallest ones only to ~cond(K) eps (~1e-8 relative for the 100-element beam,
+    # changing with the BLAS threads).
     subset = None if modes == n else (n - modes, n - 1)
     try:
         mu, psi = scipy.linalg.eigh(

@@ -13,7 +13,8 @@ on a shared machine) with the load average during the run:
   transverse position.
 
 Also the cost of the parts: a damaged beam bridge for a new depth (FE model, modes,
-static flexibility, wheel path) and a plate path at a new transverse position.
+static flexibility, wheel path, from the crack's family prepared once; more in
+``bench_damage.py``) and a plate path at a new transverse position.
 
 Usage: ``OPENBLAS_NUM_THREADS=1 python benchmarks/bench_batch.py [--rows 512]
 [--json]`` (the workflow runs every job with one BLAS thread).
@@ -92,11 +93,12 @@ def main() -> None:
     # parts: a damaged beam bridge and a plate path at a new position
     beam = resolve(study_scenario(defaults, as_study(sobol, name="sobol_main")))
     depths = iter(0.01 + 0.4 * k / 1000 for k in range(1000))
+    beams = ModelCache()  # as in a job: the crack's family is prepared once
 
     def damaged_beam():
         s = {k: dict(v) for k, v in beam.items()}
         s["damage"]["depth"] = next(depths)
-        ModelCache().path(s, damaged=True, y=0.0)
+        beams.path(s, damaged=True, y=0.0)
 
     plate = resolve(
         study_scenario(defaults, as_study(studies["paper_wander"], name="paper_wander"))

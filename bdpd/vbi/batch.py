@@ -147,8 +147,13 @@ def modal_path(
     diagonal = (phi * phi) @ h0[0]
     if bridge.truncated:
         flex = static_flexibility(bridge) if flexibility is None else flexibility
-        diagonal = (
-            diagonal + np.asarray(n_wheel.multiply(n_wheel @ flex).sum(axis=1))[:, 0]
+        # diag(N flex N^T), the rows' nonzeros summed in their CSR order
+        nf = n_wheel @ flex
+        rows = np.repeat(np.arange(n_wheel.shape[0]), np.diff(n_wheel.indptr))
+        diagonal = diagonal + np.bincount(
+            rows,
+            weights=n_wheel.data * nf[rows, n_wheel.indices],
+            minlength=n_wheel.shape[0],
         )
     for a in (phi, diagonal):
         a.flags.writeable = False
