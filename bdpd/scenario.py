@@ -669,9 +669,9 @@ def _path_keywords(s: Mapping) -> dict:
 
 def cracked_family(s: Mapping) -> bool:
     """Whether the scenario's damaged bridge comes from its crack's family
-    (:meth:`ModelCache.cracked`) on the batched path: a crack (no bearing damage) in
-    a beam that keeps fewer than half its DOFs' modes (the reduced basis has twice
-    the kept modes: it must be smaller than the model)."""
+    (:meth:`ModelCache.cracked`): a crack (no bearing damage) in a beam whose
+    reduced basis (twice the kept modes) is smaller than half its DOFs; otherwise
+    :func:`build_bridge` (as cheap then)."""
     b, d = s["bridge"], s["damage"]
     if b["model"] != "beam" or d["depth"] <= 0 or d["bearing"] is not None:
         return False
