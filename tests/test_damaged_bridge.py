@@ -2,6 +2,8 @@
 build: a crack's family (bdpd.cracked_bridge, bdpd.modal.StiffnessFamily) gives the
 same bridge, modes, wheel path and passes as build_bridge + modal_path to round-off."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -147,3 +149,28 @@ def test_family_refuses_what_it_cannot_do():
     t, _ = stiffness_change(fe, crack.taper)
     with pytest.raises(ValueError, match="modes"):
         stiffness_family(fe.stiffness, t, fe.mass, modes=fe.stiffness.shape[0] + 1)
+
+
+@pytest.mark.parametrize("depth", (0.1, 0.5))
+def test_a_poor_reduced_basis_still_gives_the_exact_modes(depth):
+    # the healthy modes alone as the basis: the start is ~0.1-0.6 off, so the
+    # Rayleigh-quotient steps repeat (depth 0.1: three steps) or the dense solver
+    # takes over (0.5: after three steps); either way exact
+    healthy = beam_model(span=10.0)
+    crack = sinha_crack(depth, span=10.0, section_depth=0.51)
+    t, _ = stiffness_change(healthy, crack.taper)
+    family = stiffness_family(healthy.stiffness, t, healthy.mass, modes=20)
+    basis = lowest_modes(healthy.stiffness, healthy.mass, 20)[1]
+    poor = dataclasses.replace(
+        family,
+        basis=basis,
+        basis_stiffness=basis.T @ healthy.stiffness @ basis,
+        basis_change=basis.T @ t @ basis,
+    )
+    lam, phi = poor.solve(crack.loss)
+    ref_lam, ref_phi = lowest_modes(
+        healthy.stiffness - crack.loss * t, healthy.mass, 20
+    )
+    assert np.max(np.abs(lam / ref_lam - 1)) < 2e-9
+    phi = phi * np.sign(np.sum(phi * ref_phi, axis=0))
+    assert np.abs(phi - ref_phi).max() < 1e-10 * np.abs(ref_phi).max()
