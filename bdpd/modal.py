@@ -275,9 +275,11 @@ def modal_from(
 FAMILY_ANCHORS = (0.578125, 0.875, 0.984375, 0.999875)
 """Losses ``s`` at which :func:`stiffness_family` solves the damaged bridge exactly
 for its reduced basis (those of Sinha cracks 0.25, 0.5, 0.75 and 0.95 deep)."""
-FAMILY_STEP_TOLERANCE = 1e-3
+FAMILY_STEP_TOLERANCE = 3e-5
 """Largest change (mass norm) of a mode by one Rayleigh-quotient step for which the
-step is taken as converged: the step's error is cubic in the change."""
+step is taken as converged: the error after the step is ~ change^3 lam / gap (<= 1e-12
+at this tolerance); the reduced basis's start changes by <= 1e-5 (measured), else
+the step is repeated."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -286,10 +288,16 @@ class StiffnessFamily:
     every depth of one crack (``s`` its loss, :attr:`bdpd.damage.SinhaCrack.loss`).
 
     Made by :func:`stiffness_family` from what does not depend on ``s``; its
-    :meth:`modes` solve one ``s`` exactly (to round-off) at a fraction of a dense
-    eigen-analysis. Everything here is a deterministic function of the healthy bridge
-    and the crack's shape, so the modes of one ``s`` do not depend on which other
-    ``s`` were solved before.
+    :meth:`solve` gives the modes of one ``s`` exactly (to round-off) at a fraction
+    of a dense eigen-analysis. Everything here is a deterministic function of the
+    healthy bridge and the crack's shape, so the modes of one ``s`` do not depend on
+    which other ``s`` were solved before.
+
+    ``basis`` (n, r) is the mass-orthonormal reduced basis, ``basis_stiffness`` and
+    ``basis_change`` ``K0`` and ``T`` in it; ``bands`` ``K0``, ``T``, ``M`` in LAPACK
+    band storage (half bandwidth ``bandwidth``); ``mass_rows``, ``stiffness_rows``
+    ``M`` and ``K0`` as sparse matrices; ``crack_dofs`` the DOFs ``T`` touches and
+    ``crack_change`` ``T`` on them.
     """
 
     stiffness: np.ndarray = field(repr=False)
@@ -301,7 +309,10 @@ class StiffnessFamily:
     basis_stiffness: np.ndarray = field(repr=False)
     basis_change: np.ndarray = field(repr=False)
     bands: tuple = field(repr=False)
-    sparse: tuple = field(repr=False)
+    mass_rows: scipy.sparse.csr_matrix = field(repr=False)
+    stiffness_rows: scipy.sparse.csr_matrix = field(repr=False)
+    crack_dofs: np.ndarray = field(repr=False)
+    crack_change: np.ndarray = field(repr=False)
 
     def stiffness_at(self, s: float) -> np.ndarray:
         """``K0 - s T`` (dense, free DOFs)."""
@@ -329,7 +340,7 @@ class StiffnessFamily:
             driver="evd",
         )
         lam, x = lam[: self.modes], self.basis @ y[:, : self.modes]
-        mx = self._mass @ x
+        mx = self.mass_rows @ x
         for _ in range(3):
             step = self._refine(s, lam, mx)
             if step is None:
@@ -364,11 +375,11 @@ class StiffnessFamily:
         y = y.reshape((n, m), order="F")
         if info != 0 or not np.all(np.isfinite(y)):  # a shift on an eigenvalue
             return None
-        my = self._mass @ y
+        my = self.mass_rows @ y
         scale = 1.0 / np.sqrt(np.einsum("ij,ij->j", y, my))
         y, my = y * scale, my * scale
-        yc = y[self._crack_dofs]
-        kr = y.T @ (self._stiffness @ y) - s * (yc.T @ (self._crack_change @ yc))
+        yc = y[self.crack_dofs]
+        kr = y.T @ (self.stiffness_rows @ y) - s * (yc.T @ (self.crack_change @ yc))
         mr = y.T @ my
         mu, z = scipy.linalg.eigh(
             0.5 * (mr + mr.T), 0.5 * (kr + kr.T), check_finite=False
@@ -377,22 +388,6 @@ class StiffnessFamily:
             return None
         mu, z = mu[::-1], z[:, ::-1] / np.sqrt(mu[::-1])  # flexibility form
         return 1.0 / mu, y @ z, my @ z
-
-    @property
-    def _mass(self) -> scipy.sparse.csr_matrix:
-        return self.sparse[0]
-
-    @property
-    def _stiffness(self) -> scipy.sparse.csr_matrix:
-        return self.sparse[1]
-
-    @property
-    def _crack_dofs(self) -> np.ndarray:
-        return self.sparse[2]
-
-    @property
-    def _crack_change(self) -> np.ndarray:
-        return self.sparse[3]
 
 
 def _bandwidth(*matrices: np.ndarray) -> int:
@@ -465,10 +460,8 @@ def stiffness_family(
         basis_stiffness=0.5 * (a0 + a0.T),
         basis_change=0.5 * (a1 + a1.T),
         bands=tuple(_band(a, bw) for a in (stiffness, change, mass)),
-        sparse=(
-            scipy.sparse.csr_matrix(mass),
-            scipy.sparse.csr_matrix(stiffness),
-            dofs,
-            change[np.ix_(dofs, dofs)],
-        ),
+        mass_rows=scipy.sparse.csr_matrix(mass),
+        stiffness_rows=scipy.sparse.csr_matrix(stiffness),
+        crack_dofs=dofs,
+        crack_change=change[np.ix_(dofs, dofs)],
     )
