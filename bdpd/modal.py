@@ -80,6 +80,8 @@ class ModalBridge:
     rayleigh_given : bool
         True when alpha, beta were given (e.g. the healthy bridge's, kept for the
         damaged one) rather than fitted on this bridge's modes 1 and 2.
+    stiffness_inverse : ndarray or None
+        ``K^-1`` of ``fe`` if known (:meth:`flexibility`).
     """
 
     fe: BridgeFE
@@ -89,6 +91,15 @@ class ModalBridge:
     zeta: np.ndarray = field(repr=False)
     rayleigh: tuple[float, float]
     rayleigh_given: bool = False
+    stiffness_inverse: np.ndarray | None = field(default=None, repr=False)
+
+    def flexibility(self) -> np.ndarray:
+        """``K^-1`` [m N-1 ...] over the free DOFs: :attr:`stiffness_inverse` if it was
+        given (e.g. by :mod:`bdpd.cracked_bridge`), else a dense inverse of
+        ``fe.stiffness``. Every static correction of the truncated modes uses this."""
+        if self.stiffness_inverse is not None:
+            return self.stiffness_inverse
+        return scipy.linalg.inv(self.fe.stiffness, check_finite=False)
 
     @property
     def length(self) -> float:
@@ -131,8 +142,9 @@ class ModalBridge:
             wheel to the probe: the exact quasi-static response of the truncated modes
             (modal acceleration method).
         """
-        kinv = scipy.linalg.inv(self.fe.stiffness, check_finite=False)
-        nk = np.asarray(n @ kinv)  # (nx, dof): displacement field per unit wheel force
+        nk = np.asarray(
+            n @ self.flexibility()
+        )  # (nx, dof): displacement field per unit wheel force
         phi_x = np.asarray(n @ self.shapes)  # (nx, m)
         phi_p = np.asarray(n_p @ self.shapes)[0]
         inv_w2 = 1.0 / self.omega**2
@@ -185,15 +197,31 @@ def modal_bridge(
             raise ValueError(
                 f"modes must be <= the number of free DOFs ({n}), got {modes}"
             )
+    lam, phi = lowest_modes(fe.stiffness, fe.mass, n if modes is None else modes)
+    return modal_from(fe, lam, phi, damping_ratio=damping_ratio, rayleigh=rayleigh)
+
+
+def lowest_modes(
+    stiffness: np.ndarray, mass: np.ndarray, modes: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """The ``modes`` lowest eigenpairs of ``K phi = lam M phi`` by a dense solver.
+
+    Returns ``lam`` [rad2 s-2] ascending and the mass-normalised shapes (columns).
+    Raises ValueError for a rigid-body mode (K not positive definite).
+    """
+    n = stiffness.shape[0]
     # The flexibility form M phi = mu K phi, mu = 1 / omega^2: the low modes are its
-    # largest eigenvalues, which a dense solver gets to full relative precision; the
-    # stiffness form K phi = lam M phi gets its smallest ones only to ~cond(K) eps
-    # (~1e-8 relative for the 100-element beam, changing with the BLAS threads).
-    subset = None if modes is None or modes == n else (n - modes, n - 1)
+    # largest eigenvalues, which a dense solver gets to high relative precision (for
+    # the 100-element beam ~3e-10 on mode 1, the Cholesky factor of K being common
+    # to every driver: its shape's Rayleigh quotient summed as EI kappa^2 over the
+    # Gauss points differs by that); the stiffness form K phi = lam M phi gets its
+    # smallest ones only to ~cond(K) eps (~1e-8 relative for the 100-element beam,
+    # changing with the BLAS threads).
+    subset = None if modes == n else (n - modes, n - 1)
     try:
         mu, psi = scipy.linalg.eigh(
-            fe.mass,
-            fe.stiffness,
+            mass,
+            stiffness,
             subset_by_index=subset,
             check_finite=False,
             driver="gvd" if subset is None else "gvx",
@@ -203,8 +231,22 @@ def modal_bridge(
     if mu[0] <= 0:
         raise ValueError("the bridge model has a rigid-body mode: check its supports")
     mu, psi = mu[::-1], psi[:, ::-1]  # lowest frequency first
-    lam = 1.0 / mu
-    phi = psi / np.sqrt(mu)  # mass-normalised: phi' M phi = I (psi' K psi = I)
+    return 1.0 / mu, psi / np.sqrt(mu)  # mass-normalised: phi' M phi = I
+
+
+def modal_from(
+    fe: BridgeFE,
+    lam: np.ndarray,
+    phi: np.ndarray,
+    *,
+    damping_ratio: float,
+    rayleigh: tuple[float, float] | None = None,
+    stiffness_inverse: np.ndarray | None = None,
+) -> ModalBridge:
+    """The :class:`ModalBridge` of ``fe`` with eigenvalues ``lam`` [rad2 s-2]
+    (ascending) and mass-normalised shapes ``phi``: Rayleigh damping as
+    :func:`modal_bridge` (fitted on modes 1 and 2 unless ``rayleigh`` is given);
+    ``stiffness_inverse`` as :class:`ModalBridge`."""
     omega = np.sqrt(lam)
     if rayleigh is not None:
         alpha, beta = (
@@ -226,4 +268,200 @@ def modal_bridge(
         zeta=zeta,
         rayleigh=(float(alpha), float(beta)),
         rayleigh_given=rayleigh is not None,
+        stiffness_inverse=stiffness_inverse,
+    )
+
+
+FAMILY_ANCHORS = (0.578125, 0.875, 0.984375, 0.999875)
+"""Losses ``s`` at which :func:`stiffness_family` solves the damaged bridge exactly
+for its reduced basis (those of Sinha cracks 0.25, 0.5, 0.75 and 0.95 deep)."""
+FAMILY_STEP_TOLERANCE = 3e-5
+"""Largest change (mass norm) of a mode by one Rayleigh-quotient step for which the
+step is taken as converged: the error after the step is ~ change^3 lam / gap (<= 1e-12
+at this tolerance); the reduced basis's start changes by <= 1e-5 (measured), else
+the step is repeated."""
+
+
+@dataclass(frozen=True, eq=False)
+class StiffnessFamily:
+    """The bridges of stiffness ``K(s) = K0 - s T`` and mass ``M`` (``0 <= s < 1``):
+    every depth of one crack (``s`` its loss, :attr:`bdpd.damage.SinhaCrack.loss`).
+
+    Made by :func:`stiffness_family` from what does not depend on ``s``; its
+    :meth:`solve` gives the modes of one ``s`` exactly (to round-off) at a fraction
+    of a dense eigen-analysis. Everything here is a deterministic function of the
+    healthy bridge and the crack's shape, so the modes of one ``s`` do not depend on
+    which other ``s`` were solved before.
+
+    ``basis`` (n, r) is the mass-orthonormal reduced basis, ``basis_stiffness`` and
+    ``basis_change`` ``K0`` and ``T`` in it; ``bands`` ``K0``, ``T``, ``M`` in LAPACK
+    band storage (half bandwidth ``bandwidth``); ``mass_rows``, ``stiffness_rows``
+    ``M`` and ``K0`` as sparse matrices; ``crack_dofs`` the DOFs ``T`` touches and
+    ``crack_change`` ``T`` on them.
+    """
+
+    stiffness: np.ndarray = field(repr=False)
+    change: np.ndarray = field(repr=False)
+    mass: np.ndarray = field(repr=False)
+    modes: int
+    bandwidth: int
+    basis: np.ndarray = field(repr=False)
+    basis_stiffness: np.ndarray = field(repr=False)
+    basis_change: np.ndarray = field(repr=False)
+    bands: tuple = field(repr=False)
+    mass_rows: scipy.sparse.csr_matrix = field(repr=False)
+    stiffness_rows: scipy.sparse.csr_matrix = field(repr=False)
+    crack_dofs: np.ndarray = field(repr=False)
+    crack_change: np.ndarray = field(repr=False)
+
+    def stiffness_at(self, s: float) -> np.ndarray:
+        """``K0 - s T`` (dense, free DOFs)."""
+        return self.stiffness - s * self.change
+
+    def solve(self, s: float) -> tuple[np.ndarray, np.ndarray]:
+        """The :attr:`modes` lowest eigenpairs of ``(K0 - s T) phi = lam M phi``.
+
+        Rayleigh-Ritz in the reduced basis (the exact modes at ``s = 0`` and at
+        :data:`FAMILY_ANCHORS`, mass-orthonormalised and truncated to its leading
+        ``2 modes`` directions) gives every mode to ~1e-5; one step of Rayleigh
+        quotient iteration per mode (the shifted systems solved together as one
+        banded system) and a Rayleigh-Ritz on the refined vectors make the error
+        cubic in that, i.e. round-off. A step that changes a mode by more than
+        :data:`FAMILY_STEP_TOLERANCE` is repeated (at most twice), then the dense
+        solver (:func:`lowest_modes`) is used.
+
+        Returns ``lam`` [rad2 s-2] ascending and the mass-normalised shapes, as
+        :func:`lowest_modes`.
+        """
+        s = float(s)
+        lam, y = scipy.linalg.eigh(
+            self.basis_stiffness - s * self.basis_change,
+            check_finite=False,
+            driver="evd",
+        )
+        lam, x = lam[: self.modes], self.basis @ y[:, : self.modes]
+        mx = self.mass_rows @ x
+        for _ in range(3):
+            step = self._refine(s, lam, mx)
+            if step is None:
+                break
+            lam1, x1, mx1 = step
+            sign = np.where(np.einsum("ij,ij->j", x1, mx) < 0, -1.0, 1.0)
+            x1, mx1 = x1 * sign, mx1 * sign
+            change = np.sqrt(np.max(np.einsum("ij,ij->j", x1 - x, mx1 - mx)))
+            lam, x, mx = lam1, x1, mx1
+            if change <= FAMILY_STEP_TOLERANCE:
+                return lam, x
+        return lowest_modes(self.stiffness_at(s), self.mass, self.modes)
+
+    def _refine(self, s, lam, mx):
+        """One Rayleigh-quotient step for every mode (shifts ``lam``, vectors with
+        ``M x = mx``), then Rayleigh-Ritz on them: (lam, x, M x), or None if the
+        step failed (a singular shifted system, a non-positive Ritz value)."""
+        kb, tb, mb = self.bands
+        n, m, bw = self.stiffness.shape[0], self.modes, self.bandwidth
+        # the m shifted systems as one block-diagonal band matrix (LAPACK storage,
+        # column-major: block i holds columns i n .. (i + 1) n - 1)
+        ab = np.empty((3 * bw + 1, n, m), order="F")
+        ab[bw:] = (kb - s * tb)[:, :, None] - mb[:, :, None] * lam[None, None, :]
+        _, _, y, info = scipy.linalg.lapack.dgbsv(
+            bw,
+            bw,
+            ab.reshape((3 * bw + 1, n * m), order="F"),
+            mx.ravel(order="F"),
+            overwrite_ab=1,
+            overwrite_b=1,
+        )
+        y = y.reshape((n, m), order="F")
+        if info != 0 or not np.all(np.isfinite(y)):  # a shift on an eigenvalue
+            return None
+        my = self.mass_rows @ y
+        scale = 1.0 / np.sqrt(np.einsum("ij,ij->j", y, my))
+        y, my = y * scale, my * scale
+        yc = y[self.crack_dofs]
+        kr = y.T @ (self.stiffness_rows @ y) - s * (yc.T @ (self.crack_change @ yc))
+        mr = y.T @ my
+        mu, z = scipy.linalg.eigh(
+            0.5 * (mr + mr.T), 0.5 * (kr + kr.T), check_finite=False
+        )
+        if mu[0] <= 0:
+            return None
+        mu, z = mu[::-1], z[:, ::-1] / np.sqrt(mu[::-1])  # flexibility form
+        return 1.0 / mu, y @ z, my @ z
+
+
+def _bandwidth(*matrices: np.ndarray) -> int:
+    """Largest ``|i - j|`` of a nonzero entry of any of the square ``matrices``."""
+    i, j = np.nonzero(np.any([a != 0 for a in matrices], axis=0))
+    return int(np.max(np.abs(i - j))) if i.size else 0
+
+
+def _band(a: np.ndarray, bw: int) -> np.ndarray:
+    """The diagonals ``-bw .. bw`` of ``a`` in LAPACK general band storage
+    (``ab[bw + i - j, j] = a[i, j]``), shape (2 bw + 1, n)."""
+    n = a.shape[0]
+    ab = np.zeros((2 * bw + 1, n))
+    for k in range(-bw, bw + 1):
+        if k >= 0:
+            ab[bw - k, k:] = np.diagonal(a, k)
+        else:
+            ab[bw - k, : n + k] = np.diagonal(a, k)
+    return ab
+
+
+def stiffness_family(
+    stiffness: np.ndarray,
+    change: np.ndarray,
+    mass: np.ndarray,
+    *,
+    modes: int,
+    healthy: tuple[np.ndarray, np.ndarray] | None = None,
+) -> StiffnessFamily:
+    """Prepare the eigen-analysis of the bridges ``K0 - s T`` (:class:`StiffnessFamily`).
+
+    Parameters
+    ----------
+    stiffness, change, mass : ndarray (n, n)
+        ``K0`` (the healthy bridge), ``T`` (:func:`bdpd.beam.stiffness_change` of the
+        crack's taper) and ``M``, dense over the free DOFs.
+    modes : int
+        Modes to solve for, ``modes <= n``.
+    healthy : (lam, phi), optional
+        The healthy bridge's lowest ``modes`` eigenpairs, if already known
+        (:func:`lowest_modes` of ``K0``, ``M``).
+
+    The reduced basis is made of the exact modes (:func:`lowest_modes`) at ``s = 0``
+    and at :data:`FAMILY_ANCHORS`: a few dense eigen-analyses, once per crack shape.
+    """
+    n = stiffness.shape[0]
+    modes = _checks.positive_int("modes", modes)
+    if modes > n:
+        raise ValueError(f"modes must be <= the number of free DOFs ({n}), got {modes}")
+    snaps = [(healthy or lowest_modes(stiffness, mass, modes))[1]]
+    snaps += [
+        lowest_modes(stiffness - s * change, mass, modes)[1] for s in FAMILY_ANCHORS
+    ]
+    # mass-orthonormal principal directions of the snapshots: M = L L^T, SVD of L^T V
+    chol = np.linalg.cholesky(mass)
+    u, _, _ = np.linalg.svd(chol.T @ np.hstack(snaps), full_matrices=False)
+    r = min(2 * modes, n, u.shape[1])
+    basis = scipy.linalg.solve_triangular(chol.T, u[:, :r], lower=False)
+    a0 = basis.T @ stiffness @ basis
+    a1 = basis.T @ change @ basis
+    bw = _bandwidth(stiffness, change, mass)
+    dofs = np.flatnonzero(np.any(change != 0, axis=0))
+    return StiffnessFamily(
+        stiffness=stiffness,
+        change=change,
+        mass=mass,
+        modes=modes,
+        bandwidth=bw,
+        basis=basis,
+        basis_stiffness=0.5 * (a0 + a0.T),
+        basis_change=0.5 * (a1 + a1.T),
+        bands=tuple(_band(a, bw) for a in (stiffness, change, mass)),
+        mass_rows=scipy.sparse.csr_matrix(mass),
+        stiffness_rows=scipy.sparse.csr_matrix(stiffness),
+        crack_dofs=dofs,
+        crack_change=change[np.ix_(dofs, dofs)],
     )

@@ -51,7 +51,13 @@ from bdpd.registration import Registration, register
 from bdpd.road import Carpet, SmoothProfile, iso8608_carpet, iso8608_profile
 from bdpd.simulation import beam_damage
 from bdpd.vbi import AxleCrossing, Crossing, axle_crossing, crossing, simulate_pass
-from bdpd.vbi.batch import ModalPath, modal_path, simulate_batch, static_flexibility
+from bdpd.vbi.batch import (
+    ModalPath,
+    modal_path,
+    simulate_batch,
+    static_flexibility,
+    wheel_rows,
+)
 from bdpd.vbi.kinematics import pass_kinematics
 from bdpd.vehicle import (
     PROPERTY_NAMES,
@@ -483,6 +489,10 @@ def wheel_position(s: Mapping, which: str) -> float:
     return s["road"]["track"] * deck_width(s) + s["wander"][which]
 
 
+_UNSET = object()
+"""A cache entry not computed yet."""
+
+
 @dataclass(eq=False)
 class ModelCache:
     """Bridge crossings reused between pairs that share a bridge, damage and run.
@@ -496,6 +506,8 @@ class ModelCache:
     _passes: dict = field(default_factory=dict)
     _bridges: dict = field(default_factory=dict)
     _paths: dict = field(default_factory=dict)
+    _families: dict = field(default_factory=dict)
+    _wheels: dict = field(default_factory=dict)
 
     def forward(
         self, s: Mapping, *, damaged: bool, y: float, carpet, vehicle: QuarterCar
@@ -546,16 +558,14 @@ class ModelCache:
         key = _crossing_key(s, damaged=damaged, track=y if plate else None)
         if key in self._paths:
             value = self._paths.pop(key)
+        elif damaged and cracked_family(s):
+            value = self._cracked_path(s)
         else:
             bridge, flex = self.bridge(s, damaged=damaged)
             value = modal_path(
                 bridge,
-                speed=s["vehicle"]["speed"],
-                approach=s["road"]["approach"],
-                dt=s["measurement"]["dt"],
+                **_path_keywords(s),
                 track=y if plate else None,
-                acceleration=s["vehicle"]["acceleration"],
-                exit=s["road"]["exit"],
                 flexibility=flex,
             )
         self._paths[key] = value
@@ -563,18 +573,62 @@ class ModelCache:
             self._paths.pop(next(iter(self._paths)))
         return value
 
-    def bridge(self, s: Mapping, *, damaged: bool):
-        """(ModalBridge, its static flexibility or None) of the scenario, cached."""
+    def _cracked_path(self, s: Mapping) -> ModalPath:
+        """The wheel path over the cracked beam of ``s``: its bridge from the crack's
+        family (:meth:`bridge`), the kinematics and interpolation rows of the healthy
+        bridge's (the same mesh)."""
+        key = (_crossing_key(s, damaged=False, track=None), _family_key(s))
+        if key in self._wheels:
+            wheel = self._wheels.pop(key)
+        else:
+            wheel = wheel_rows(self.cracked(s).healthy, **_path_keywords(s))
+        self._wheels[key] = wheel
+        while len(self._wheels) > self.max_size:
+            self._wheels.pop(next(iter(self._wheels)))
+        bridge, flex = self.bridge(s, damaged=True)
+        return modal_path(bridge, **_path_keywords(s), wheel=wheel, flexibility=flex)
+
+    def cracked(self, s: Mapping):
+        """The :class:`bdpd.cracked_bridge.CrackedBridges` of the scenario's crack
+        (every depth), cached by the bridge and the crack's shape."""
+        from bdpd.cracked_bridge import cracked_bridges
+
+        key = _family_key(s)
+        if key in self._families:
+            value = self._families.pop(key)
+        else:
+            healthy, _ = self.bridge(s, damaged=False, flexibility=False)
+            value = cracked_bridges(
+                healthy,
+                _crack(s, depth=0.5),
+                damaged_damping=s["bridge"]["damaged_damping"],
+            )
+        self._families[key] = value
+        while len(self._families) > self.max_size:
+            self._families.pop(next(iter(self._families)))
+        return value
+
+    def bridge(self, s: Mapping, *, damaged: bool, flexibility: bool = True):
+        """(ModalBridge, its static flexibility or None) of the scenario, cached; the
+        flexibility (:func:`bdpd.vbi.batch.static_flexibility`) only if asked for
+        (then cached too).
+
+        A cracked beam's comes from its crack's family (:meth:`cracked`, equal to
+        :func:`build_bridge` to round-off at a fraction of its cost), so the batched
+        and the per-pass paths of a pair see the same bridge."""
         key = _crossing_key(s, damaged=damaged, track=None)
         if key in self._bridges:
             value = self._bridges.pop(key)
+        elif damaged and cracked_family(s):
+            value = [self.cracked(s).bridge(s["damage"]["depth"]), _UNSET]
         else:
-            bridge = build_bridge(s, damaged=damaged)
-            value = (bridge, static_flexibility(bridge))
+            value = [build_bridge(s, damaged=damaged), _UNSET]
+        if flexibility and value[1] is _UNSET:
+            value[1] = static_flexibility(value[0])
         self._bridges[key] = value
         while len(self._bridges) > self.max_size:
             self._bridges.pop(next(iter(self._bridges)))
-        return value
+        return value[0], (None if value[1] is _UNSET else value[1])
 
     def crossing(
         self,
@@ -590,12 +644,46 @@ class ModelCache:
             value = self._store.pop(key)
         else:
             value = build_crossing(
-                s, damaged=damaged, track=track, axle_spacing=axle_spacing
+                s,
+                damaged=damaged,
+                track=track,
+                axle_spacing=axle_spacing,
+                bridge=self.bridge(s, damaged=damaged, flexibility=False)[0],
             )
         self._store[key] = value
         while len(self._store) > self.max_size:
             self._store.pop(next(iter(self._store)))
         return value
+
+
+def _path_keywords(s: Mapping) -> dict:
+    """The kinematics keywords of :func:`bdpd.vbi.batch.modal_path` of a scenario."""
+    return {
+        "speed": s["vehicle"]["speed"],
+        "approach": s["road"]["approach"],
+        "dt": s["measurement"]["dt"],
+        "acceleration": s["vehicle"]["acceleration"],
+        "exit": s["road"]["exit"],
+    }
+
+
+def cracked_family(s: Mapping) -> bool:
+    """Whether the scenario's damaged bridge comes from its crack's family
+    (:meth:`ModelCache.cracked`): a crack (no bearing damage) in a beam whose
+    reduced basis (twice the kept modes) is smaller than half its DOFs; otherwise
+    :func:`build_bridge` (as cheap then)."""
+    b, d = s["bridge"], s["damage"]
+    if b["model"] != "beam" or d["depth"] <= 0 or d["bearing"] is not None:
+        return False
+    return b["modes"] is not None and 4 * b["modes"] < 2 * (b["elements"] + 1)
+
+
+def _family_key(s: Mapping) -> tuple:
+    """Hashable key of a crack's family: the bridge and the damage but its depth."""
+    return (
+        tuple(sorted((k, str(v)) for k, v in s["bridge"].items())),
+        tuple(sorted((k, str(v)) for k, v in s["damage"].items() if k != "depth")),
+    )
 
 
 def _vehicle_key(vehicle) -> tuple:
@@ -750,15 +838,7 @@ def bridge_fe(s: Mapping, *, damaged: bool) -> BridgeFE:
             )
         sup = supports(s)
         explicit = explicit_section(s)
-        h = explicit.get("section_depth", table2_section(b["span"]).depth)
-        damage = beam_damage(  # on a simple span: the paper's crack at damage.at L
-            span=b["span"],
-            depth=depth,
-            at=d["at"],
-            supports=sup,
-            damage_span=d["span"],
-            section_depth=h[d["span"] - 1] if isinstance(h, list) else h,
-        )
+        damage = _crack(s, depth=depth)
         if damaged and d["bearing"] is not None:
             sup = damaged_bearing(
                 supports(s, simple=True),
@@ -793,22 +873,41 @@ def bridge_fe(s: Mapping, *, damaged: bool) -> BridgeFE:
     return fe
 
 
+def _crack(s: Mapping, *, depth: float):
+    """The beam's crack ``depth`` deep (None for 0): on a simple span the paper's crack
+    at ``damage.at`` L, on a continuous beam in span ``damage.span``."""
+    b, d = s["bridge"], s["damage"]
+    h = explicit_section(s).get("section_depth", table2_section(b["span"]).depth)
+    return beam_damage(
+        span=b["span"],
+        depth=depth,
+        at=d["at"],
+        supports=supports(s),
+        damage_span=d["span"],
+        section_depth=h[d["span"] - 1] if isinstance(h, list) else h,
+    )
+
+
 def build_crossing(
     s: Mapping,
     *,
     damaged: bool,
     track: float | None,
     axle_spacing: tuple | None = None,
+    bridge: ModalBridge | None = None,
 ) -> Crossing | AxleCrossing:
     """Healthy or damaged bridge of the scenario, prepared for its passes.
 
     ``axle_spacing`` [m behind the first axle]: the crossing of a multi-axle vehicle
     (:func:`bdpd.vbi.axle_crossing`); None: the quarter car's
-    (:func:`bdpd.vbi.crossing`).
+    (:func:`bdpd.vbi.crossing`). ``bridge``: the scenario's bridge if already built
+    (:meth:`ModelCache.bridge`), else :func:`build_bridge`.
     """
+    if bridge is None:
+        bridge = build_bridge(s, damaged=damaged)
     if axle_spacing is not None:
         return axle_crossing(
-            build_bridge(s, damaged=damaged),
+            bridge,
             axle_spacing,
             speed=s["vehicle"]["speed"],
             approach=s["road"]["approach"],
@@ -818,7 +917,7 @@ def build_crossing(
             exit=s["road"]["exit"],
         )
     return crossing(
-        build_bridge(s, damaged=damaged),
+        bridge,
         speed=s["vehicle"]["speed"],
         approach=s["road"]["approach"],
         dt=s["measurement"]["dt"],
