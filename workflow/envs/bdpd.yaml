@@ -5,5 +5,6 @@ channels:
 dependencies:
   - python>=3.11
   - pip
+  - numba>=0.60  # bdpd.vbi.kernels (also a pip dependency of bdpd)
   - pip:
       - -e ../..
