@@ -86,13 +86,12 @@ def coupled_passes(
     kt,
     static_load,
     gam,
-    stiffness,
-    minv,
-    lam,
-    vec,
-    vinv,
-    g0,
-    g1,
+    zin,
+    zstep,
+    e0,
+    e1,
+    zout,
+    pout,
     path_of,
     first,
     phi,
@@ -127,12 +126,11 @@ def coupled_passes(
         Tyre stiffness [N m-1] and static contact load [N] per contact.
     gam : (V, c, c)
         ``k_t T bmat - diag(k_t)``.
-    stiffness, minv : (V, d, d)
-        ``K`` and ``M^-1``.
-    lam, vec, vinv, g0, g1 : complex (V, 2d), (V, 2d, 2d), (V, 2d, 2d), (V, 2d, d)
-        The vehicle's diagonalised Newmark step on the rigid road
-        (:class:`bdpd.newmark.LTIIntegrator`): ``y = vinv [u, v]``, ``y[k+1] = lam
-        y[k] + g0 f[k] + g1 f[k+1]`` for the load ``f = T^T k_t p`` on the DOFs.
+    zin, zstep, e0, e1, zout, pout : (V, 2d, 2d), (V, 2d, 2d), (V, 2d, c), (V, 2d, c),
+        (V, 3d, 2d), (V, 3d, c)
+        The vehicle on the rigid road in the real form of its diagonalised Newmark
+        step (:func:`vehicle_step`): ``z = zin [u, v]``, ``z[k+1] = zstep z[k] + e0
+        p[k] + e1 p[k+1]``, ``[u, v, a][k] = zout z[k] + pout p[k]``.
     path_of : (P,) int
         Wheel path of each pass (index into the bridge arrays).
     first : int
@@ -160,9 +158,9 @@ def coupled_passes(
     a = np.empty(d)
     u1 = np.empty(d)
     hv = np.empty(d)
-    fprev = np.empty(d)  # load on the DOFs at the previous sample
-    fnext = np.empty(d)
-    y = np.empty(ns, dtype=np.complex128)
+    z = np.empty(ns)
+    z1 = np.empty(ns)
+    pprev = np.empty(c)  # contact displacement at the previous sample
     what = np.empty(c)
     force = np.empty(c)
     pc = np.empty(c)
@@ -175,29 +173,27 @@ def coupled_passes(
     for ip in range(n_pass):
         iv = vehicle_of[ip]
         ig = path_of[ip]
-        for i in range(d):
-            u[i] = x0[ip, i]
-            v[i] = x0[ip, d + i]
-        for i in range(d):
+        for i in range(ns):
             s = 0.0
+            for jj in range(ns):
+                s += zin[iv, i, jj] * x0[ip, jj]
+            z[i] = s
+        for ic in range(c):
+            pprev[ic] = road[ip, 0, ic]
+        for i in range(3 * d):  # [u, v] given, a from the equation of motion
+            s = 0.0
+            for jj in range(ns):
+                s += zout[iv, i, jj] * z[jj]
             for ic in range(c):
-                s += tmap[iv, ic, i] * kt[iv, ic] * road[ip, 0, ic]
-            fprev[i] = s
-        for i in range(d):  # a = M^-1 (f - C v - K u) at the first sample
-            s = 0.0
-            for jj in range(d):
-                r_ = fprev[jj]
-                for ll in range(d):
-                    r_ -= damping[iv, jj, ll] * v[ll] + stiffness[iv, jj, ll] * u[ll]
-                s += minv[iv, i, jj] * r_
-            a[i] = s
+                s += pout[iv, i, ic] * pprev[ic]
+            out[i, ip, 0] = s
         for i in range(d):
-            out[i, ip, 0] = u[i]
-            out[d + i, ip, 0] = v[i]
-            out[2 * d + i, ip, 0] = a[i]
+            out[i, ip, 0] = u[i] = x0[ip, i]
+            out[d + i, ip, 0] = v[i] = x0[ip, d + i]
+            a[i] = out[2 * d + i, ip, 0]
         for i in range(c):
             out[3 * d + i, ip, 0] = 0.0
-        eigen = False  # whether y holds the state (off the bridge window)
+        eigen = True  # z holds the state (off the bridge window)
         for i in range(m):
             q[i] = 0.0
             qd[i] = 0.0
@@ -218,50 +214,37 @@ def coupled_passes(
         for k in range(1, n):
             j = k - first
             if j < 0 or j >= nb:
-                # off the bridge: the vehicle on the rigid road, by its eigen-components
+                # off the bridge: the vehicle on the rigid road (its eigen-components)
                 if not eigen:
-                    for jj in range(ns):
-                        s = 0.0j
-                        for i in range(d):
-                            s += vinv[iv, jj, i] * u[i] + vinv[iv, jj, d + i] * v[i]
-                        y[jj] = s
+                    for i in range(ns):
+                        s = 0.0
+                        for jj in range(d):
+                            s += zin[iv, i, jj] * u[jj] + zin[iv, i, d + jj] * v[jj]
+                        z[i] = s
                     eigen = True
-                for i in range(d):
+                for i in range(ns):
                     s = 0.0
-                    for ic in range(c):
-                        s += tmap[iv, ic, i] * kt[iv, ic] * road[ip, k, ic]
-                    fnext[i] = s
-                for jj in range(ns):
-                    s = lam[iv, jj] * y[jj]
-                    for i in range(d):
-                        s += g0[iv, jj, i] * fprev[i] + g1[iv, jj, i] * fnext[i]
-                    y[jj] = s
-                for i in range(d):
-                    su = 0.0
-                    sv = 0.0
                     for jj in range(ns):
-                        su += (vec[iv, i, jj] * y[jj]).real
-                        sv += (vec[iv, d + i, jj] * y[jj]).real
-                    u[i] = su
-                    v[i] = sv
-                for i in range(d):  # a = M^-1 (f - C v - K u)
-                    s = 0.0
-                    for jj in range(d):
-                        r_ = fnext[jj]
-                        for ll in range(d):
-                            r_ -= (
-                                damping[iv, jj, ll] * v[ll]
-                                + stiffness[iv, jj, ll] * u[ll]
-                            )
-                        s += minv[iv, i, jj] * r_
-                    a[i] = s
-                for i in range(d):
-                    out[i, ip, k] = u[i]
-                    out[d + i, ip, k] = v[i]
-                    out[2 * d + i, ip, k] = a[i]
-                    fprev[i] = fnext[i]
+                        s += zstep[iv, i, jj] * z[jj]
+                    for ic in range(c):
+                        s += e0[iv, i, ic] * pprev[ic] + e1[iv, i, ic] * road[ip, k, ic]
+                    z1[i] = s
+                for i in range(ns):
+                    z[i] = z1[i]
                 for ic in range(c):
+                    pprev[ic] = road[ip, k, ic]
                     out[3 * d + ic, ip, k] = 0.0
+                for i in range(3 * d):
+                    s = 0.0
+                    for jj in range(ns):
+                        s += zout[iv, i, jj] * z[jj]
+                    for ic in range(c):
+                        s += pout[iv, i, ic] * pprev[ic]
+                    out[i, ip, k] = s
+                for i in range(d):
+                    u[i] = out[i, ip, k]
+                    v[i] = out[d + i, ip, k]
+                    a[i] = out[2 * d + i, ip, k]
                 continue
             eigen = False
             # vehicle: history part of the step, u_hat = K_hat^-1 (M (..) + C (..))
@@ -316,6 +299,7 @@ def coupled_passes(
                     s += flex[ig, j, ic, jc] * force[jc]
                 out[3 * d + ic, ip, k] = s
                 pc[ic] = road[ip, k, ic] + s
+                pprev[ic] = pc[ic]
             for i in range(d):
                 s = u1[i]
                 for ic in range(c):
@@ -327,10 +311,6 @@ def coupled_passes(
                 out[i, ip, k] = u[i]
                 out[d + i, ip, k] = v[i]
                 out[2 * d + i, ip, k] = a[i]
-                s = 0.0
-                for ic in range(c):
-                    s += tmap[iv, ic, i] * kt[iv, ic] * pc[ic]
-                fprev[i] = s
             for i in range(m):
                 s = 0.0
                 for ic in range(c):
@@ -345,7 +325,12 @@ def vehicle_step(m, c, k, tyre_map, kt, static_load, dt) -> tuple:
     in order).
 
     ``m, c, k`` (d x d) the vehicle on rigid ground (tyre springs included),
-    ``tyre_map`` (c x d), ``kt`` and ``static_load`` (c,) [N m-1, N].
+    ``tyre_map`` (c x d), ``kt`` and ``static_load`` (c,) [N m-1, N]. The rigid-road
+    step is the diagonalised Newmark step of :class:`bdpd.newmark.LTIIntegrator`
+    (``y = V^-1 [u, v]``, ``y[k+1] = lam y[k] + g0 f[k] + g1 f[k+1]``, the load
+    ``f = T^T k_t p``) in real form: a real eigenvalue's component is one real state,
+    a conjugate pair's is the real and imaginary part of one of them (the other is
+    its conjugate, so ``Re(V y)`` takes it twice).
     """
     from bdpd.newmark import integrator
 
@@ -353,10 +338,41 @@ def vehicle_step(m, c, k, tyre_map, kt, static_load, dt) -> tuple:
     m, c, k = (np.asarray(x, dtype=float) for x in (m, c, k))
     t = np.asarray(tyre_map, dtype=float)
     kt = np.asarray(kt, dtype=float)
+    d = m.shape[0]
     kinv = np.linalg.inv(k + a0c * m + a1c * c)
     bmat = kinv @ (t.T * kt)
     gam = kt[:, None] * (t @ bmat) - np.diag(kt)
     integ = integrator(m, c, k, dt)
+    load = t.T * kt  # (d, c): DOF loads per unit contact displacement
+    minv = integ.minv
+    # [u, v, a] from the components: a = M^-1 (f - K u - C v)
+    rows = np.vstack([integ.vec, -minv @ np.hstack([k, c]) @ integ.vec])
+    ge0, ge1 = integ.g0 @ load, integ.g1 @ load
+    ns = 2 * d
+    zin, zstep = np.zeros((ns, ns)), np.zeros((ns, ns))
+    e0, e1 = np.zeros((ns, t.shape[0])), np.zeros((ns, t.shape[0]))
+    zout = np.zeros((3 * d, ns))
+    s = 0
+    for j, lam in enumerate(integ.lam):
+        if lam.imag < 0 and integ._partner.count(j):  # the conjugate of another
+            continue
+        if integ._partner[j] is None:  # real eigenvalue: one real state
+            zin[s], zstep[s, s] = integ.vinv[j].real, lam.real
+            e0[s], e1[s], zout[:, s] = ge0[j].real, ge1[j].real, rows[:, j].real
+            s += 1
+            continue
+        zin[s], zin[s + 1] = integ.vinv[j].real, integ.vinv[j].imag
+        zstep[s, s] = zstep[s + 1, s + 1] = lam.real
+        zstep[s, s + 1], zstep[s + 1, s] = -lam.imag, lam.imag
+        e0[s], e0[s + 1] = ge0[j].real, ge0[j].imag
+        e1[s], e1[s + 1] = ge1[j].real, ge1[j].imag
+        zout[:, s], zout[:, s + 1] = 2.0 * rows[:, j].real, -2.0 * rows[:, j].imag
+        s += 2
+    if s != ns:
+        raise ValueError(
+            "the vehicle's Newmark step has an unpaired complex eigenvalue"
+        )
+    pout = np.vstack([np.zeros((2 * d, t.shape[0])), minv @ load])
     return (
         m,
         c,
@@ -366,13 +382,12 @@ def vehicle_step(m, c, k, tyre_map, kt, static_load, dt) -> tuple:
         kt,
         np.asarray(static_load, dtype=float),
         gam,
-        k,
-        integ.minv,
-        integ.lam.astype(complex),
-        integ.vec.astype(complex),
-        integ.vinv.astype(complex),
-        integ.g0.astype(complex),
-        integ.g1.astype(complex),
+        zin,
+        zstep,
+        e0,
+        e1,
+        zout,
+        pout,
     )
 
 
