@@ -260,7 +260,7 @@ def _quarter_car_key(veh: QuarterCar) -> tuple:
 def _batch(paths, vehicles, r):
     """:func:`simulate_batch`'s states (7, passes, steps): u_b, u_a, v_b, v_a, a_b,
     a_a and w_b, by :func:`bdpd.vbi.kernels.coupled_passes` (one contact, two DOFs)."""
-    from bdpd.vbi.kernels import coupled_passes, vehicle_step  # numba: lazy import
+    from bdpd.vbi.kernels import quarter_car_passes, vehicle_step  # lazy: numba
 
     p0 = paths[0]
     n, first, dt = p0.steps, p0.first_on_bridge, p0.dt
@@ -280,7 +280,7 @@ def _batch(paths, vehicles, r):
     x0 = np.zeros((len(paths), 4))
     x0[:, 0] = x0[:, 1] = r[:, 0]
     out = np.empty((7, len(paths), n))
-    coupled_passes(
+    quarter_car_passes(
         out,
         x0,
         np.ascontiguousarray(r)[:, :, None],

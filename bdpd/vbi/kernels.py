@@ -320,6 +320,224 @@ def coupled_passes(
                 qd[i] = qdh[i] + h0[ig, 1, i] * s
 
 
+@numba.njit(cache=True)
+def quarter_car_passes(
+    out,
+    x0,
+    road,
+    dt,
+    vehicle_of,
+    mass,
+    damping,
+    kinv,
+    bmat,
+    tmap,
+    kt,
+    static_load,
+    gam,
+    zin,
+    zstep,
+    e0,
+    e1,
+    zout,
+    pout,
+    path_of,
+    first,
+    phi,
+    flex,
+    stepw,
+    h0,
+):  # pragma: no cover - compiled
+    """:func:`coupled_passes` of the quarter car (:class:`bdpd.vehicle.QuarterCar`:
+    body and axle, diagonal mass matrix, the suspension damper between them, the tyre
+    under the axle), written out in scalars: ~3x faster than the general loops over
+    DOFs and contacts, whose sizes the compiler does not know. On the bridge it is
+    the step of :func:`bdpd.vbi.single._coupled` operation for operation, so that it
+    differs from the influence-matrix solver only in the order of the modal sums.
+    Arguments as :func:`coupled_passes`."""
+    n_pass = out.shape[1]
+    n = out.shape[2]
+    nb = phi.shape[1]
+    m = phi.shape[3]
+    a0c = 4.0 / dt**2
+    a1c = 2.0 / dt
+    a2c = 4.0 / dt
+    q = np.empty(m)
+    qd = np.empty(m)
+    qf = np.empty(m)
+    qh = np.empty(m)
+    qdh = np.empty(m)
+    for ip in range(n_pass):
+        iv = vehicle_of[ip]
+        ig = path_of[ip]
+        mb, ms, cb = mass[iv, 0, 0], mass[iv, 1, 1], damping[iv, 0, 0]
+        k00, k01 = kinv[iv, 0, 0], kinv[iv, 0, 1]
+        k10, k11 = kinv[iv, 1, 0], kinv[iv, 1, 1]
+        kt0, p0 = kt[iv, 0], static_load[iv, 0]
+        t0, t1 = tmap[iv, 0, 0], tmap[iv, 0, 1]
+        kap_b, kap_a = kt0 * k01, kt0 * k11
+        kam = kap_a - 1.0
+        zs = zstep[iv].copy()
+        ze0 = e0[iv, :, 0].copy()
+        ze1 = e1[iv, :, 0].copy()
+        zo = zout[iv].copy()
+        po = pout[iv, :, 0].copy()
+        zi = zin[iv].copy()
+        # the first sample: [u, v] given, a from the equation of motion
+        ub, ua, vb, va = x0[ip, 0], x0[ip, 1], x0[ip, 2], x0[ip, 3]
+        y0 = zi[0, 0] * ub + zi[0, 1] * ua + zi[0, 2] * vb + zi[0, 3] * va
+        y1 = zi[1, 0] * ub + zi[1, 1] * ua + zi[1, 2] * vb + zi[1, 3] * va
+        y2 = zi[2, 0] * ub + zi[2, 1] * ua + zi[2, 2] * vb + zi[2, 3] * va
+        y3 = zi[3, 0] * ub + zi[3, 1] * ua + zi[3, 2] * vb + zi[3, 3] * va
+        pprev = road[ip, 0, 0]
+        ab = (
+            zo[4, 0] * y0
+            + zo[4, 1] * y1
+            + zo[4, 2] * y2
+            + zo[4, 3] * y3
+            + po[4] * pprev
+        )
+        aa = (
+            zo[5, 0] * y0
+            + zo[5, 1] * y1
+            + zo[5, 2] * y2
+            + zo[5, 3] * y3
+            + po[5] * pprev
+        )
+        out[0, ip, 0] = ub
+        out[1, ip, 0] = ua
+        out[2, ip, 0] = vb
+        out[3, ip, 0] = va
+        out[4, ip, 0] = ab
+        out[5, ip, 0] = aa
+        out[6, ip, 0] = 0.0
+        eigen = True
+        for i in range(m):
+            q[i] = 0.0
+            qd[i] = 0.0
+            qf[i] = 0.0
+        if first == 0 and nb > 0:  # the bridge at rest under the initial load
+            f = -p0 + kt0 * (t0 * ub + t1 * ua - road[ip, 0, 0])
+            for i in range(m):
+                s = phi[ig, 0, 0, i] * f
+                qf[i] = s
+                q[i] = h0[ig, 0, i] * s
+                qd[i] = h0[ig, 1, i] * s
+        for k in range(1, n):
+            j = k - first
+            rk = road[ip, k, 0]
+            if j < 0 or j >= nb:  # off the bridge: the rigid road
+                if not eigen:
+                    y0 = zi[0, 0] * ub + zi[0, 1] * ua + zi[0, 2] * vb + zi[0, 3] * va
+                    y1 = zi[1, 0] * ub + zi[1, 1] * ua + zi[1, 2] * vb + zi[1, 3] * va
+                    y2 = zi[2, 0] * ub + zi[2, 1] * ua + zi[2, 2] * vb + zi[2, 3] * va
+                    y3 = zi[3, 0] * ub + zi[3, 1] * ua + zi[3, 2] * vb + zi[3, 3] * va
+                    eigen = True
+                n0 = zs[0, 0] * y0 + zs[0, 1] * y1 + zs[0, 2] * y2 + zs[0, 3] * y3
+                n1 = zs[1, 0] * y0 + zs[1, 1] * y1 + zs[1, 2] * y2 + zs[1, 3] * y3
+                n2 = zs[2, 0] * y0 + zs[2, 1] * y1 + zs[2, 2] * y2 + zs[2, 3] * y3
+                n3 = zs[3, 0] * y0 + zs[3, 1] * y1 + zs[3, 2] * y2 + zs[3, 3] * y3
+                y0 = n0 + (ze0[0] * pprev + ze1[0] * rk)
+                y1 = n1 + (ze0[1] * pprev + ze1[1] * rk)
+                y2 = n2 + (ze0[2] * pprev + ze1[2] * rk)
+                y3 = n3 + (ze0[3] * pprev + ze1[3] * rk)
+                pprev = rk
+                ub = (
+                    zo[0, 0] * y0
+                    + zo[0, 1] * y1
+                    + zo[0, 2] * y2
+                    + zo[0, 3] * y3
+                    + po[0] * rk
+                )
+                ua = (
+                    zo[1, 0] * y0
+                    + zo[1, 1] * y1
+                    + zo[1, 2] * y2
+                    + zo[1, 3] * y3
+                    + po[1] * rk
+                )
+                vb = (
+                    zo[2, 0] * y0
+                    + zo[2, 1] * y1
+                    + zo[2, 2] * y2
+                    + zo[2, 3] * y3
+                    + po[2] * rk
+                )
+                va = (
+                    zo[3, 0] * y0
+                    + zo[3, 1] * y1
+                    + zo[3, 2] * y2
+                    + zo[3, 3] * y3
+                    + po[3] * rk
+                )
+                ab = (
+                    zo[4, 0] * y0
+                    + zo[4, 1] * y1
+                    + zo[4, 2] * y2
+                    + zo[4, 3] * y3
+                    + po[4] * rk
+                )
+                aa = (
+                    zo[5, 0] * y0
+                    + zo[5, 1] * y1
+                    + zo[5, 2] * y2
+                    + zo[5, 3] * y3
+                    + po[5] * rk
+                )
+                out[0, ip, k] = ub
+                out[1, ip, k] = ua
+                out[2, ip, k] = vb
+                out[3, ip, k] = va
+                out[4, ip, k] = ab
+                out[5, ip, k] = aa
+                out[6, ip, k] = 0.0
+                continue
+            eigen = False
+            # the step of bdpd.vbi.single._coupled, operation for operation (a
+            # diagonal mass matrix, the suspension damper between body and axle)
+            hc = cb * (a1c * (ub - ua) + (vb - va))
+            hb = mb * (a0c * ub + a2c * vb + ab) + hc
+            ha = ms * (a0c * ua + a2c * va + aa) - hc
+            ub0 = k00 * hb + k01 * ha
+            ua0 = k10 * hb + k11 * ha
+            what = 0.0
+            for i in range(m):
+                qh[i] = (
+                    stepw[ig, 0, 0, i] * q[i]
+                    + stepw[ig, 0, 1, i] * qd[i]
+                    + stepw[ig, 0, 2, i] * qf[i]
+                )
+                qdh[i] = (
+                    stepw[ig, 1, 0, i] * q[i]
+                    + stepw[ig, 1, 1, i] * qd[i]
+                    + stepw[ig, 1, 2, i] * qf[i]
+                )
+                what += phi[ig, j, 0, i] * qh[i]
+            g = flex[ig, j, 0, 0]
+            w = (what + g * (-p0 + kt0 * (ua0 + kam * rk))) / (1.0 - g * kt0 * kam)
+            out[6, ip, k] = w
+            pprev = rk + w
+            ub1 = ub0 + kap_b * pprev
+            ua1 = ua0 + kap_a * pprev
+            f = -p0 + kt0 * (ua1 - pprev)
+            ab1 = a0c * (ub1 - ub) - a2c * vb - ab
+            aa1 = a0c * (ua1 - ua) - a2c * va - aa
+            vb = a1c * (ub1 - ub) - vb
+            va = a1c * (ua1 - ua) - va
+            ub, ua, ab, aa = ub1, ua1, ab1, aa1
+            out[0, ip, k] = ub
+            out[1, ip, k] = ua
+            out[2, ip, k] = vb
+            out[3, ip, k] = va
+            out[4, ip, k] = ab
+            out[5, ip, k] = aa
+            for i in range(m):
+                s = phi[ig, j, 0, i] * f
+                qf[i] = s
+                q[i] = qh[i] + h0[ig, 0, i] * s
+                qd[i] = qdh[i] + h0[ig, 1, i] * s
+
+
 def vehicle_step(m, c, k, tyre_map, kt, static_load, dt) -> tuple:
     """Arrays of one linear vehicle for :func:`coupled_passes` (its vehicle arguments,
     in order).
@@ -391,4 +609,4 @@ def vehicle_step(m, c, k, tyre_map, kt, static_load, dt) -> tuple:
     )
 
 
-__all__ = ["coupled_passes", "vehicle_step"]
+__all__ = ["coupled_passes", "quarter_car_passes", "vehicle_step"]
