@@ -1366,10 +1366,11 @@ def run_pairs(
         except errors as err:
             results[i] = err
     forward = _forward_batches(passes)
+    splines: dict = {}  # (batch, span) -> GridSpline, shared by the batch's pairs
     for i, s, model, mine in rows:
         try:
             results[i] = _pair_result(
-                s, model, [(forward[k], ns, y) for k, ns, y in mine]
+                s, model, [(forward[k], ns, y) for k, ns, y in mine], splines
             )
         except errors as err:
             results[i] = err
@@ -1377,8 +1378,9 @@ def run_pairs(
 
 
 def _forward_batches(passes: list) -> list:
-    """Forward passes (BatchPasses, row) of ``(path, vehicle, road)``, batched by the
-    paths' kinematics."""
+    """Forward passes ``(batch, row, finite, contact_lost)`` of ``(path, vehicle,
+    road)``, batched by the paths' kinematics; ``finite`` and ``contact_lost`` (a
+    tyre force > 0 somewhere) are each row's flags, checked elementwise per batch."""
     groups: dict[tuple, list[int]] = {}
     for k, (path, _, _) in enumerate(passes):
         groups.setdefault(path.shape_key, []).append(k)
@@ -1389,24 +1391,48 @@ def _forward_batches(passes: list) -> list:
             [passes[k][1] for k in members],
             np.stack([passes[k][2] for k in members]),
         )
+        finite = np.isfinite(batch.states).all(axis=(0, 2))
+        force = batch.tyre_stiffness[:, None] * (
+            batch.states[1] - batch.road - batch.states[6]
+        )
+        lost = (force > batch.weight[:, None]).any(axis=1)
         for row, k in enumerate(members):
-            out[k] = (batch, row)
+            out[k] = (batch, row, bool(finite[row]), bool(lost[row]))
     return out
 
 
-def _pair_result(s: Mapping, model: QuarterCar, two: list) -> PairResult:
+def _grid_spline(splines: dict, batch, grid: np.ndarray):
+    """The :class:`bdpd.vbi.kernels.GridSpline` of a batch's positions onto ``grid``,
+    prepared once per batch and grid."""
+    from bdpd.vbi.kernels import GridSpline
+
+    key = (id(batch), grid[-1])
+    if key not in splines:
+        splines[key] = (batch, GridSpline(batch.x, grid))  # holds the batch: id stays
+    return splines[key][1]
+
+
+def _pair_result(
+    s: Mapping, model: QuarterCar, two: list, splines: dict | None = None
+) -> PairResult:
     """Noise, inversion and BDPD of a pair's two forward passes (the post-processing
-    of :func:`run_pair`, stage by stage)."""
+    of :func:`run_pair`, stage by stage).
+
+    The BDPD is :func:`bdpd.difference.bdpd` of the two APs (and of the bridge
+    displacements for the truth), each interpolated onto the grid by the spline of
+    :func:`bdpd.difference.on_grid`, here prepared once per batch
+    (:class:`bdpd.vbi.kernels.GridSpline`).
+    """
+    splines = {} if splines is None else splines
     grid = np.linspace(0.0, bridge_length(s), GRID_POINTS)
-    aps, truths, lost = [], [], False
-    for which, ((batch, row), noise_seed, _) in zip(
+    on_grid, lost = [], False
+    for which, ((batch, row, finite, lost_row), noise_seed, _) in zip(
         ("baseline", "monitoring"), two, strict=True
     ):
-        forces = batch.contact_force(row)
-        if not np.all(np.isfinite(batch.states[:, row])):
+        if not finite:
             raise ArithmeticError("the forward pass is not finite")
         acc = add_channel_noise(
-            np.stack([batch.body_acceleration[row], batch.axle_acceleration[row]]),
+            batch.states[4:6, row],
             snr_db=s["measurement"]["snr_db"],
             seed=noise_seed,
         )
@@ -1418,11 +1444,11 @@ def _pair_result(s: Mapping, model: QuarterCar, two: list) -> PairResult:
             initial_conditions=inversion_initial_conditions(s, which),
             true_state=batch.initial_state(row),
         )
-        aps.append((batch.x, ap))
-        truths.append((batch.x, batch.bridge_displacement[row]))
-        lost = lost or bool(np.any(forces > 0))
-    diff = bdpd(*aps[0], *aps[1], grid=grid)
-    true = bdpd(*truths[0], *truths[1], grid=grid)
+        spline = _grid_spline(splines, batch, grid)
+        on_grid.append(spline(np.stack([ap, batch.bridge_displacement[row]])))
+        lost = lost or lost_row
+    diff = on_grid[1][0] - on_grid[0][0]
+    true = on_grid[1][1] - on_grid[0][1]
     out = indicators(grid, diff, damage_at=damage_position(s))
     out["bdpd_error"] = float(np.max(np.abs(diff - true)))
     return PairResult(

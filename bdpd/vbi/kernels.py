@@ -609,4 +609,131 @@ def vehicle_step(m, c, k, tyre_map, kt, static_load, dt) -> tuple:
     )
 
 
-__all__ = ["coupled_passes", "quarter_car_passes", "vehicle_step"]
+# -- post-processing: the spline of bdpd.difference.on_grid, many rows at once ---------
+
+
+@numba.njit(cache=True)
+def _spline_rows(
+    values, lo, dx, sub, inv_diag, sup, d0, d1, idx, t, out
+):  # pragma: no cover
+    """Not-a-knot cubic splines through ``values[:, lo:lo + n]`` at ``x`` spacings
+    ``dx`` (n - 1,), evaluated at ``t`` (G,) past knot ``idx`` (G,): row by row.
+
+    ``sub``, ``inv_diag``, ``sup`` are the tridiagonal system of the knot slopes after
+    elimination (Thomas algorithm, no pivoting: the system is diagonally dominant
+    from its second row on, and its first pivot equals the second row's entry), so
+    that each row costs a forward and a back substitution.
+    """
+    n = dx.size + 1
+    b = np.empty(n)
+    slope = np.empty(n - 1)
+    for r in range(values.shape[0]):
+        for i in range(n - 1):
+            slope[i] = (values[r, lo + i + 1] - values[r, lo + i]) / dx[i]
+        b[0] = ((dx[0] + 2 * d0) * dx[1] * slope[0] + dx[0] ** 2 * slope[1]) / d0
+        for i in range(1, n - 1):
+            b[i] = 3 * (dx[i] * slope[i - 1] + dx[i - 1] * slope[i])
+        b[n - 1] = (
+            dx[n - 2] ** 2 * slope[n - 3]
+            + (2 * d1 + dx[n - 2]) * dx[n - 3] * slope[n - 2]
+        ) / d1
+        for i in range(1, n):  # forward elimination
+            b[i] -= sub[i] * b[i - 1]
+        b[n - 1] *= inv_diag[n - 1]
+        for i in range(n - 2, -1, -1):  # back substitution: b holds the slopes s
+            b[i] = (b[i] - sup[i] * b[i + 1]) * inv_diag[i]
+        for g in range(idx.size):
+            i = idx[g]
+            h = dx[i]
+            tt = (b[i] + b[i + 1] - 2 * slope[i]) / h
+            c0 = tt / h
+            c1 = (slope[i] - b[i]) / h - tt
+            x = t[g]
+            out[r, g] = ((c0 * x + c1) * x + b[i]) * x + values[r, lo + i]
+
+
+class GridSpline:
+    """:func:`bdpd.difference.on_grid` of many passes sampled at the same positions.
+
+    Prepared once for the positions ``x`` [m] and the ``grid`` (the checks of
+    ``on_grid``, the window of :data:`bdpd.difference.SPLINE_MARGIN` samples around
+    the grid, the factorised slope system), then ``spline(values)`` interpolates each
+    row of ``values`` (R, len(x)) onto the grid: the same not-a-knot cubic spline as
+    :class:`scipy.interpolate.CubicSpline` to round-off, each row independent of the
+    others.
+    """
+
+    def __init__(self, x: np.ndarray, grid: np.ndarray) -> None:
+        from bdpd import _checks
+        from bdpd.difference import SPLINE_MARGIN
+
+        x = _checks.finite_array("x", x)
+        _checks.increasing("x", x)
+        tol = 1e-6 * max(1.0, float(np.max(np.abs(grid))))
+        if x.min() > grid[0] + tol or x.max() < grid[-1] - tol:
+            raise ValueError(
+                f"the pass covers x = [{x.min():g}, {x.max():g}] m, "
+                f"not the bridge [{grid[0]:g}, {grid[-1]:g}] m"
+            )
+        lo = max(0, int(np.searchsorted(x, grid[0])) - SPLINE_MARGIN)
+        hi = min(
+            x.size, int(np.searchsorted(x, grid[-1], side="right")) + SPLINE_MARGIN
+        )
+        self.size, self.grid = x.size, grid
+        self.x, self.lo, self.hi = x, lo, hi
+        if hi - lo < 4:  # on_grid's line through too few samples
+            self.dx = None
+            return
+        xs = x[lo:hi]
+        n = xs.size
+        dx = np.diff(xs)
+        d0, d1 = xs[2] - xs[0], xs[-1] - xs[-3]
+        diag = np.empty(n)
+        sub = np.zeros(n)  # sub[i]: row i's sub-diagonal over the previous pivot
+        sup = np.empty(n)
+        diag[0], sup[0] = dx[1], d0
+        diag[1:-1] = 2 * (dx[:-1] + dx[1:])
+        sup[1:-1] = dx[:-1]
+        low = np.empty(n)
+        low[1:-1] = dx[1:]
+        low[-1] = d1
+        diag[-1], sup[-1] = dx[-2], 0.0
+        piv = np.empty(n)
+        piv[0] = diag[0]
+        for i in range(1, n):
+            sub[i] = low[i] / piv[i - 1]
+            piv[i] = diag[i] - sub[i] * sup[i - 1]
+        g = np.clip(grid, xs[0], xs[-1])
+        idx = np.clip(np.searchsorted(xs, g, side="right") - 1, 0, n - 2)
+        self.dx, self.d0, self.d1 = dx, float(d0), float(d1)
+        self.sub, self.inv_diag, self.sup = sub, 1.0 / piv, sup
+        self.idx, self.t = idx.astype(np.int64), g - xs[idx]
+
+    def __call__(self, values: np.ndarray) -> np.ndarray:
+        """(R, G) values on the grid of the rows of ``values`` (R, len(x))."""
+        values = np.ascontiguousarray(values, dtype=float)
+        if values.ndim != 2 or values.shape[1] != self.size:
+            raise ValueError("values must have one row of len(x) samples per pass")
+        if self.dx is None:
+            lo, hi = self.lo, self.hi
+            return np.array(
+                [np.interp(self.grid, self.x[lo:hi], v[lo:hi]) for v in values]
+            )
+        out = np.empty((values.shape[0], self.grid.size))
+        _spline_rows(
+            values,
+            self.lo,
+            self.dx,
+            self.sub,
+            self.inv_diag,
+            self.sup,
+            self.d0,
+            self.d1,
+            self.idx,
+            self.t,
+            out,
+        )
+        return out
+
+
+__all__ = ["GridSpline", "coupled_passes", "quarter_car_passes", "vehicle_step"]
