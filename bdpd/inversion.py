@@ -17,8 +17,10 @@ is split into its centre of gravity ``z = (m_b u_b + m_s u_s)/(m_b + m_s)`` — 
 body driven by ``f_r``, i.e. the mass-weighted acceleration integrated twice — and
 the suspension stroke ``delta = u_b - u_s`` — a damped oscillator driven by
 ``-m_b f_r / (m_b + m_s)``. The change of coordinates is a congruence, with which
-Newmark commutes, so this is the Newmark solution of Eq. 9 itself, with no Python loop
-over time. It is never a plain double integration of the axle signal.
+Newmark commutes, so this is the Newmark solution of Eq. 9 itself: the trapezoidal
+sums and the stroke's three-term recurrence (:func:`oscillator_response`) run as one
+compiled loop (:func:`bdpd.vbi.kernels.quarter_car_ap`, a pass's inversion costs
+microseconds). It is never a plain double integration of the axle signal.
 """
 
 import functools
@@ -108,31 +110,25 @@ def apparent_profile(
         raise ValueError("need at least two acceleration samples")
     dt = _checks.positive("dt", dt)
     ub0, us0, vb0, vs0 = _initial_state(initial_conditions, true_state)
-    mb, ms = vehicle.body_mass, vehicle.axle_mass
-    mt = mb + ms
-    f = mb * ab + ms * aa  # road reaction on the vehicle, Eq. 8 [N]
+    from bdpd.vbi.kernels import quarter_car_ap  # lazy: numba
 
-    # centre of gravity: rigid body, Newmark average acceleration = trapezoidal rule
-    acc = f / mt
-    z0 = (mb * ub0 + ms * us0) / mt
-    zd0 = (mb * vb0 + ms * vs0) / mt
-    mean_acc = 0.5 * (acc[:-1] + acc[1:])
-    vel = np.concatenate([[zd0], zd0 + dt * np.cumsum(mean_acc)])
-    z = np.concatenate([[z0], z0 + np.cumsum(dt * vel[:-1] + 0.5 * dt**2 * mean_acc)])
-
-    # suspension stroke: 1-DOF oscillator, mu d'' + c_b d' + k_b d = -(m_b/m_t) f
-    mu = mb * ms / mt
-    d = oscillator_response(
-        -(mb / mt) * f,
-        mass=mu,
-        damping=vehicle.suspension_damping,
-        stiffness=vehicle.suspension_stiffness,
-        dt=dt,
-        u0=ub0 - us0,
-        v0=vb0 - vs0,
+    out = np.empty(ab.size)
+    quarter_car_ap(
+        np.ascontiguousarray(ab),
+        np.ascontiguousarray(aa),
+        float(vehicle.body_mass),
+        float(vehicle.axle_mass),
+        float(vehicle.suspension_damping),
+        float(vehicle.suspension_stiffness),
+        float(vehicle.tyre_stiffness),
+        dt,
+        float(ub0),
+        float(us0),
+        float(vb0),
+        float(vs0),
+        out,
     )
-    axle = z - (mb / mt) * d
-    return axle + f / vehicle.tyre_stiffness
+    return out
 
 
 def oscillator_response(

@@ -736,4 +736,78 @@ class GridSpline:
         return out
 
 
-__all__ = ["GridSpline", "coupled_passes", "quarter_car_passes", "vehicle_step"]
+# -- the quarter car's inversion (bdpd.inversion.apparent_profile) ---------------------
+
+
+@numba.njit(cache=True)
+def quarter_car_ap(
+    ab, aa, mb, ms, cb, kb, ks, dt, ub0, us0, vb0, vs0, out
+):  # pragma: no cover
+    """Apparent profile of :func:`bdpd.inversion.apparent_profile` into ``out`` (n,):
+    its centre-of-gravity trapezoidal sums and the stroke oscillator of
+    :func:`bdpd.inversion.oscillator_response` (its first step, then the recurrence
+    in :func:`scipy.signal.lfilter`'s transposed direct form), operation for
+    operation, in one compiled loop."""
+    n = ab.size
+    mt = mb + ms
+    rb = mb / mt
+    z0 = (mb * ub0 + ms * us0) / mt
+    zd0 = (mb * vb0 + ms * vs0) / mt
+    half_dt2 = 0.5 * dt**2
+    # stroke oscillator: mu d'' + cb d' + kb d = -(mb/mt) f
+    mass = mb * ms / mt
+    u0 = ub0 - us0
+    v0 = vb0 - vs0
+    s_eff = mass + 0.5 * dt * cb + 0.25 * dt**2 * kb
+    a1n = -(2.0 * mass - 0.5 * dt**2 * kb) / s_eff
+    a2n = (mass - 0.5 * dt * cb + 0.25 * dt**2 * kb) / s_eff
+    b0n = 0.25 * dt**2 / s_eff
+    b1n = 2.0 * b0n
+    fo_prev = 0.0
+    d_prev = 0.0
+    zf0 = 0.0
+    zf1 = 0.0
+    ssum = 0.0
+    tsum = 0.0
+    acc_prev = 0.0
+    vel_prev = zd0
+    for i in range(n):
+        f = mb * ab[i] + ms * aa[i]
+        acc = f / mt
+        fo = -rb * f
+        if i == 0:
+            z = z0
+            d = u0
+        else:
+            mean_acc = 0.5 * (acc_prev + acc)
+            tsum += dt * vel_prev + half_dt2 * mean_acc
+            z = z0 + tsum
+            ssum += mean_acc
+            vel_prev = zd0 + dt * ssum
+            if i == 1:
+                a0 = (fo_prev - cb * v0 - kb * u0) / mass
+                a1 = (
+                    fo
+                    - kb * (u0 + dt * v0 + 0.25 * dt**2 * a0)
+                    - cb * (v0 + 0.5 * dt * a0)
+                ) / s_eff
+                d = u0 + dt * v0 + 0.25 * dt**2 * (a0 + a1)
+                zf0 = b1n * fo + b0n * fo_prev - a1n * d - a2n * d_prev
+                zf1 = b0n * fo - a2n * d
+            else:
+                d = zf0 + b0n * fo
+                zf0 = zf1 + fo * b1n - d * a1n
+                zf1 = fo * b0n - d * a2n
+        out[i] = (z - rb * d) + f / ks
+        acc_prev = acc
+        fo_prev = fo
+        d_prev = d
+
+
+__all__ = [
+    "GridSpline",
+    "coupled_passes",
+    "quarter_car_ap",
+    "quarter_car_passes",
+    "vehicle_step",
+]
