@@ -1380,7 +1380,7 @@ def run_pairs(
 def _forward_batches(passes: list) -> list:
     """Forward passes ``(batch, row, finite, contact_lost)`` of ``(path, vehicle,
     road)``, batched by the paths' kinematics; ``finite`` and ``contact_lost`` (a
-    tyre force > 0 somewhere) are each row's flags, checked elementwise per batch."""
+    tyre force > 0 somewhere) are each row's flags, found by the kernel."""
     groups: dict[tuple, list[int]] = {}
     for k, (path, _, _) in enumerate(passes):
         groups.setdefault(path.shape_key, []).append(k)
@@ -1391,13 +1391,13 @@ def _forward_batches(passes: list) -> list:
             [passes[k][1] for k in members],
             np.stack([passes[k][2] for k in members]),
         )
-        finite = np.isfinite(batch.states).all(axis=(0, 2))
-        force = batch.tyre_stiffness[:, None] * (
-            batch.states[1] - batch.road - batch.states[6]
-        )
-        lost = (force > batch.weight[:, None]).any(axis=1)
         for row, k in enumerate(members):
-            out[k] = (batch, row, bool(finite[row]), bool(lost[row]))
+            out[k] = (
+                batch,
+                row,
+                bool(batch.finite[row]),
+                bool(batch.contact_lost[row]),
+            )
     return out
 
 

@@ -175,9 +175,33 @@ def test_compiled_inversion_equals_the_numpy_formulation(road, n):
         ab, aa, vehicle=model, dt=0.001, initial_conditions="true", true_state=state
     )
     ref = _numpy_ap(ab, aa, model, 0.001, state)
-    assert np.max(np.abs(ap - ref)) <= 1e-12 * np.max(np.abs(ref))  # [2e-16]
+    assert np.max(np.abs(ap - ref)) <= 1e-12 * np.max(np.abs(ref))  # [0: bit for bit]
 
 
 def road_with(road, x):
     """Road elevation at ``x``, the approach beyond the fixture's start held flat."""
     return road.elevation(np.maximum(x, -39.0))
+
+
+def test_kernel_flags_contact_loss_and_non_finite_passes():
+    """The quarter-car kernel's per-pass flags equal what the states say: a tensile
+    contact_force somewhere (a rough road here) and a non-finite state (an
+    elevation that overflows the response)."""
+    path = modal_path(
+        beam_bridge(span=10, elements=40, modes=20), approach=20.0, dt=0.001, exit=2.0
+    )
+    rng = np.random.default_rng(0)
+    r = np.stack(
+        [
+            1e-3 * rng.standard_normal(path.steps),
+            0.05 * rng.standard_normal(path.steps),
+            np.zeros(path.steps),
+        ]
+    )
+    r[2, 5] = 1e308
+    b = simulate_batch([path] * 3, [QuarterCar()] * 3, r)
+    assert list(b.finite) == list(np.isfinite(b.states).all(axis=(0, 2)))
+    assert list(b.finite) == [True, True, False]
+    for i in range(2):
+        assert b.contact_lost[i] == bool(np.any(b.contact_force(i) > 0))
+    assert list(b.contact_lost[:2]) == [False, True]

@@ -161,7 +161,9 @@ class BatchPasses:
     ``states`` (7, passes, steps): body and axle displacement [m], velocity [m s-1],
     acceleration [m s-2] (``u_b, u_a, v_b, v_a, a_b, a_a``) and the bridge
     displacement under the wheel w_b [m] (0 off the bridge); ``road`` (passes, steps)
-    the road elevation; ``x`` the wheel positions (steps,).
+    the road elevation; ``x`` the wheel positions (steps,); ``finite`` (passes,)
+    whether every state of the pass is finite; ``contact_lost`` (passes,) whether its
+    :meth:`contact_force` is tensile at some sample (both found by the kernel).
     """
 
     x: np.ndarray
@@ -169,6 +171,8 @@ class BatchPasses:
     states: np.ndarray = field(repr=False)
     weight: np.ndarray = field(repr=False)
     tyre_stiffness: np.ndarray = field(repr=False)
+    finite: np.ndarray = field(repr=False)
+    contact_lost: np.ndarray = field(repr=False)
 
     @property
     def body_acceleration(self) -> np.ndarray:
@@ -228,13 +232,15 @@ def simulate_batch(
         raise ValueError("roads must have one row of steps samples per pass")
     if not np.all(np.isfinite(r)):
         raise ValueError("road elevations must be finite")
-    states = _batch(paths, vehicles, r)
+    states, flags = _batch(paths, vehicles, r)
     return BatchPasses(
         x=p0.x,
         road=r,
         states=states,
         weight=np.array([veh.weight for veh in vehicles]),
         tyre_stiffness=np.array([veh.tyre_stiffness for veh in vehicles]),
+        finite=flags[0] == 0.0,
+        contact_lost=flags[1] == 1.0,
     )
 
 
@@ -258,8 +264,9 @@ def _quarter_car_key(veh: QuarterCar) -> tuple:
 
 
 def _batch(paths, vehicles, r):
-    """:func:`simulate_batch`'s states (7, passes, steps): u_b, u_a, v_b, v_a, a_b,
-    a_a and w_b, by :func:`bdpd.vbi.kernels.coupled_passes` (one contact, two DOFs)."""
+    """:func:`simulate_batch`'s states (7, passes, steps) (u_b, u_a, v_b, v_a, a_b,
+    a_a and w_b) and flags (2, passes), by
+    :func:`bdpd.vbi.kernels.quarter_car_passes`."""
     from bdpd.vbi.kernels import quarter_car_passes, vehicle_step  # lazy: numba
 
     p0 = paths[0]
@@ -280,6 +287,7 @@ def _batch(paths, vehicles, r):
     x0 = np.zeros((len(paths), 4))
     x0[:, 0] = x0[:, 1] = r[:, 0]
     out = np.empty((7, len(paths), n))
+    flags = np.empty((2, len(paths)))
     quarter_car_passes(
         out,
         x0,
@@ -293,8 +301,9 @@ def _batch(paths, vehicles, r):
         np.ascontiguousarray(flex),
         np.ascontiguousarray(stepw),
         np.ascontiguousarray(h0),
+        flags,
     )
-    return out
+    return out, flags
 
 
 __all__ = [

@@ -347,6 +347,7 @@ def quarter_car_passes(
     flex,
     stepw,
     h0,
+    flags,
 ):  # pragma: no cover - compiled
     """:func:`coupled_passes` of the quarter car (:class:`bdpd.vehicle.QuarterCar`:
     body and axle, diagonal mass matrix, the suspension damper between them, the tyre
@@ -354,7 +355,10 @@ def quarter_car_passes(
     DOFs and contacts, whose sizes the compiler does not know. On the bridge it is
     the step of :func:`bdpd.vbi.single._coupled` operation for operation, so that it
     differs from the influence-matrix solver only in the order of the modal sums.
-    Arguments as :func:`coupled_passes`."""
+    Arguments as :func:`coupled_passes`, and ``flags`` (2, P), written: per pass 0
+    if every output is finite (else NaN), and 1 if the tyre force ``-P + k_t (u_a -
+    r - w)`` is tensile at some sample (contact lost; else 0), the expression of
+    :meth:`bdpd.vbi.batch.BatchPasses.contact_force`."""
     n_pass = out.shape[1]
     n = out.shape[2]
     nb = phi.shape[1]
@@ -412,6 +416,8 @@ def quarter_car_passes(
         out[5, ip, 0] = aa
         out[6, ip, 0] = 0.0
         eigen = True
+        chk = (ub + ua + vb + va + ab + aa) * 0.0  # NaN once anything is not finite
+        lost = -p0 + kt0 * ((ua - pprev) - 0.0) > 0.0
         for i in range(m):
             q[i] = 0.0
             qd[i] = 0.0
@@ -491,6 +497,8 @@ def quarter_car_passes(
                 out[4, ip, k] = ab
                 out[5, ip, k] = aa
                 out[6, ip, k] = 0.0
+                chk += (ub + ua + vb + va + ab + aa) * 0.0
+                lost = lost or -p0 + kt0 * ((ua - rk) - 0.0) > 0.0
                 continue
             eigen = False
             # the step of bdpd.vbi.single._coupled, operation for operation (a
@@ -525,6 +533,8 @@ def quarter_car_passes(
             vb = a1c * (ub1 - ub) - vb
             va = a1c * (ua1 - ua) - va
             ub, ua, ab, aa = ub1, ua1, ab1, aa1
+            chk += (ub + ua + vb + va + ab + aa + w) * 0.0
+            lost = lost or -p0 + kt0 * ((ua - rk) - w) > 0.0
             out[0, ip, k] = ub
             out[1, ip, k] = ua
             out[2, ip, k] = vb
@@ -536,6 +546,8 @@ def quarter_car_passes(
                 qf[i] = s
                 q[i] = qh[i] + h0[ig, 0, i] * s
                 qd[i] = qdh[i] + h0[ig, 1, i] * s
+        flags[0, ip] = chk
+        flags[1, ip] = 1.0 if lost else 0.0
 
 
 def vehicle_step(m, c, k, tyre_map, kt, static_load, dt) -> tuple:
