@@ -13,7 +13,10 @@ on a shared machine) with the load average during the run:
   transverse position.
 
 Also the cost of the parts: a damaged beam bridge for a new depth (FE model, modes,
-static flexibility, wheel path) and a plate path at a new transverse position.
+static flexibility, wheel path), a plate path at a new transverse position, and one
+forward pass of the compiled quarter-car kernel (a batch of 128 passes of 4401
+samples over the beam's 20-mode path, per pass); and, in a fresh process with numba's
+cache warm, the import of numba and the first kernel calls (``numba_start_s``).
 
 Usage: ``OPENBLAS_NUM_THREADS=1 python benchmarks/bench_batch.py [--rows 512]
 [--json]`` (the workflow runs every job with one BLAS thread).
@@ -24,14 +27,19 @@ import json
 import os
 import platform
 import statistics
+import subprocess
+import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 from bdpd.scenario import ModelCache, resolve
 from bdpd.study import design_table, evaluate_rows
 from bdpd.study.parse import as_study, study_scenario
+from bdpd.vbi.batch import simulate_batch
+from bdpd.vehicle import QuarterCar
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -64,6 +72,34 @@ def _median_ms(fn, repeat=5):
         fn()
         ts.append(time.process_time() - c0)
     return round(1e3 * statistics.median(ts), 2)
+
+
+START = """
+import time
+t0 = time.perf_counter()
+import numba
+t1 = time.perf_counter()
+from bdpd.scenario import run_pair
+s = {"bridge": {"elements": 40, "modes": 20}, "road": {"approach": 20.0}}
+t2 = time.perf_counter()
+run_pair(s, seed=1)
+t3 = time.perf_counter()
+run_pair(s, seed=2)
+t4 = time.perf_counter()
+print(t1 - t0, (t3 - t2) - (t4 - t3))
+"""
+
+
+def _numba_start() -> dict:
+    """Import of numba and the first kernel calls' extra cost (a first run_pair less a
+    second one) in a fresh process, the cache warmed by this process."""
+    out = subprocess.run(
+        [sys.executable, "-c", START], capture_output=True, text=True, check=True
+    ).stdout.split()
+    return {
+        "import_numba": round(float(out[0]), 3),
+        "first_calls": round(float(out[1]), 3),
+    }
 
 
 def main() -> None:
@@ -104,12 +140,19 @@ def main() -> None:
     cache = ModelCache()
     cache.path(plate, damaged=True, y=1.0)
     tracks = iter(0.5 + 2.0 * k / 1000 for k in range(1000))
+    path = ModelCache().path(beam, damaged=False, y=0.0)
+    roads = 1e-3 * np.random.default_rng(0).standard_normal((128, path.steps))
+    cars = [QuarterCar()] * 128
     result["parts_ms_cpu"] = {
         "damaged_beam_bridge_and_path": _median_ms(damaged_beam),
         "plate_path_at_new_track": _median_ms(
             lambda: cache.path(plate, damaged=True, y=next(tracks))
         ),
+        "forward_pass_compiled_kernel": round(
+            _median_ms(lambda: simulate_batch([path] * 128, cars, roads)) / 128, 3
+        ),
     }
+    result["numba_start_s"] = _numba_start()
     result["machine"] = (
         f"{platform.machine()}, {os.cpu_count()} cores, Python "
         f"{platform.python_version()}, OPENBLAS_NUM_THREADS="
