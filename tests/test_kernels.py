@@ -49,26 +49,32 @@ def test_general_kernel_equals_the_multi_axle_solver(road):
     )
     r = road.elevation(cross.x.ravel()).reshape(cross.x.shape)
     u0 = np.linalg.solve(k, lin.tyre_map.T @ (lin.tyre_stiffness * r[0]))
-    d = lin.dofs
-    out = np.empty((3 * d + lin.axles, 1, cross.steps))
+    d, na = lin.dofs, lin.axles
+    out = np.empty((3 * d + na, 1, cross.steps))
+    forces = np.empty((1, cross.steps, na))
+    modal = np.empty((1, cross.steps - cross.start, 2, cross.shapes.shape[2]))
     w, h0 = cross.step
     coupled_passes(
         out,
+        forces,
+        modal,
         np.concatenate([u0, np.zeros(d)])[None],
-        np.ascontiguousarray(r)[None],
+        np.ascontiguousarray(np.hstack([r, np.zeros_like(r)]))[None],
         cross.dt,
         np.zeros(1, dtype=np.int64),
         *(np.ascontiguousarray(a[None]) for a in arrays),
         np.zeros(1, dtype=np.int64),
         cross.start,
-        np.ascontiguousarray(cross.shapes[None]),
-        np.ascontiguousarray(cross.gu[None]),
+        np.ascontiguousarray(cross.rows[None]),
+        np.ascontiguousarray(np.concatenate([cross.gu, cross.gd], axis=1)[None]),
         np.ascontiguousarray(w[None]),
         np.ascontiguousarray(h0[None]),
+        True,
     )
     assert _rel(out[3 * d :, 0].T, ref.bridge_displacement) < 1e-12
     assert _rel(out[:d, 0].T, ref.displacement) < 5e-12
     assert _rel(out[2 * d : 3 * d, 0].T, ref.acceleration) < 1e-11
+    assert _rel(forces[0], ref.contact_force) < 1e-12
     # both axles load the bridge under the other: a real c x c coupling
     assert np.abs(cross.gu[:, 0, 1]).max() > 0
 
@@ -95,17 +101,26 @@ def test_general_kernel_equals_the_quarter_car_kernel(road):
         out = np.empty((7, 1, path.steps))
         coupled_passes(
             out,
+            np.empty((1, path.steps, 1)),
+            np.empty((1, path.samples_on_bridge, 2, path.phi.shape[1])),
             np.array([[r[i, 0], r[i, 0], 0.0, 0.0]]),
-            np.ascontiguousarray(r[i, :, None][None]),
+            np.ascontiguousarray(np.stack([r[i], np.zeros_like(r[i])], axis=1)[None]),
             path.dt,
             np.zeros(1, dtype=np.int64),
             *(np.ascontiguousarray(a[None]) for a in arrays),
             np.zeros(1, dtype=np.int64),
             path.first_on_bridge,
-            np.ascontiguousarray(path.phi[None, :, None, :]),
-            np.ascontiguousarray(path.diagonal[None, :, None, None]),
+            np.ascontiguousarray(
+                np.stack([path.phi, np.zeros_like(path.phi)], axis=1)[None]
+            ),
+            np.ascontiguousarray(
+                np.stack([path.diagonal, np.zeros_like(path.diagonal)], axis=1)[
+                    None, :, :, None
+                ]
+            ),
             np.ascontiguousarray(path.step[None]),
             np.ascontiguousarray(path.h0[None]),
+            False,
         )
         for row, bound in enumerate(BOUNDS):
             assert _rel(out[row, 0], batch.states[row, i]) < bound, row

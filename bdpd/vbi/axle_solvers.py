@@ -34,103 +34,56 @@ def _under(cross, q, qd, force):
     return w, wr
 
 
-def _step_maps(lin: LinearVehicle, dt: float, damped: bool):
-    """Vehicle Newmark step ``X1 = ax X + bx [p; p']`` (X = [u, v, a]) and the contact
-    force ``F = -P + lam X + gam [p; p']`` after the step."""
-    m, c, k = lin.full_matrices()
-    n = lin.dofs
-    a0, a1, a2 = 4.0 / dt**2, 2.0 / dt, 4.0 / dt
-    kinv = np.linalg.inv(k + a0 * m + a1 * c)
-    eye, zero = np.eye(n), np.zeros((n, n))
-    pm = kinv @ np.hstack([a0 * m + a1 * c, a2 * m + c, m])
-    i0, i1, i2 = (
-        np.hstack(b) for b in ([eye, zero, zero], [zero, eye, zero], [zero, zero, eye])
-    )
-    ax = np.vstack([pm, a1 * (pm - i0) - i1, a0 * (pm - i0) - a2 * i1 - i2])
-    t, kt, ct = lin.tyre_map, lin.tyre_stiffness, lin.tyre_damping
-    bp = kinv @ (t.T * kt)
-    bd = kinv @ (t.T * ct)
-    bx = np.vstack(
-        [np.hstack([bp, bd]), a1 * np.hstack([bp, bd]), a0 * np.hstack([bp, bd])]
-    )
-    lam = kt[:, None] * (t @ ax[:n]) + ct[:, None] * (t @ ax[n : 2 * n])
-    gam = kt[:, None] * (t @ bx[:n]) + ct[:, None] * (t @ bx[n : 2 * n])
-    gam -= np.hstack([np.diag(kt), np.diag(ct)])
-    if not damped:
-        bx, gam = bx[:, : lin.axles], gam[:, : lin.axles]
-    return ax, bx, lam, gam
-
-
 def _coupled(cross, lin, integ, r, rd, u0, v0, damped):
-    """Monolithic Newmark solution step by step (VBI-2D's Coupled procedure)."""
-    n_s, s, na, nv = cross.steps, cross.start, lin.axles, lin.dofs
+    """Monolithic Newmark solution step by step (VBI-2D's Coupled procedure), by the
+    compiled kernel :func:`bdpd.vbi.kernels.coupled_passes` (a batch of one pass):
+    the vehicle on the rigid road until the first axle arrives, then the coupled step
+    with the axles' cross-flexibility (and, with tyre damping, their contact rates:
+    the bridge's modal velocity and the speed times the mode shapes' slopes under
+    each axle). ``integ`` is unused (the kernel diagonalises the same step).
+
+    Returns u, v, a (N, dofs), the contact forces (N, axles) and the modal state q,
+    q' (window samples, modes).
+    """
+    from bdpd.vbi.kernels import coupled_passes, vehicle_step  # lazy: numba
+
+    del integ, damped  # without tyre damping the rate terms vanish exactly
+    m, c, k = lin.full_matrices()
+    na, nv = lin.axles, lin.dofs
+    arrays = vehicle_step(
+        m,
+        c,
+        k,
+        lin.tyre_map,
+        lin.tyre_stiffness,
+        lin.static_loads,
+        cross.dt,
+        ct=lin.tyre_damping,
+    )
     w, h0 = cross.step
-    modes = w.shape[2]
-    lo = max(s, 1)
-    u = np.zeros((n_s, nv))
-    v, a = np.zeros_like(u), np.zeros_like(u)
-    force = np.zeros((n_s, na))
-    u[:lo], v[:lo], a[:lo] = integ.response(_tyre_load(lin, r[:lo], rd[:lo]), u0, v0)
-    force[:lo] = _contact_force(lin, u[:lo], v[:lo], r[:lo], rd[:lo])
-    ax, bx, lam, gam = _step_maps(lin, cross.dt, damped)
-    nr = gam.shape[1]  # size of rho = [p] or [p, p']
-    g = np.concatenate([cross.gu, cross.gd], axis=1) if damped else cross.gu
-    dinv = np.linalg.inv(np.eye(na) - gam @ g)  # (nw, na, na)
-    # zeta = [1, X (3 nv), r(, r') (nr), y (bridge predictions)]; rho = rr + sel y
-    if damped:
-        ny = 4 * na  # (Phi; v Phi') @ [q_hat, q'_hat], row-major
-        sel = np.zeros((nr, ny))
-        for i in range(na):
-            sel[i, 2 * i] = 1.0  # Phi q_hat
-            sel[na + i, 2 * i + 1] = 1.0  # Phi q'_hat
-            sel[na + i, 2 * (na + i)] = 1.0  # v Phi' q_hat
-        rr = np.hstack([r, rd])
-        rows = cross.rows
-    else:
-        ny, sel, rr, rows = na, np.eye(na), r, cross.shapes
-    const = np.hstack([-lin.static_loads[:, None], lam, gam, gam @ sel])
-    m1 = dinv @ const  # F = m1 @ zeta
-    base = np.hstack([np.zeros((3 * nv, 1)), ax, bx, bx @ sel])
-    mn = np.concatenate([m1, base + (bx @ g) @ m1], axis=1)  # [F; X1] = mn @ zeta
-    i_x, i_r = slice(1, 1 + 3 * nv), slice(1 + 3 * nv, 1 + 3 * nv + nr)
-    zeta = np.zeros(1 + 3 * nv + nr + ny)
-    zeta[0] = 1.0
-    zeta[i_x] = np.concatenate([u[lo - 1], v[lo - 1], a[lo - 1]])
-    y_view = zeta[1 + 3 * nv + nr :]
-    y_mat = y_view.reshape(2 * na, 2) if damped else y_view
-    shapes = cross.shapes
-    # bridge: predicted modal state S^[n] = [q, q'][n] - h0 Q[n], which recurs as
-    # S^[n+1] = A S^[n] + (A h0 + b0) Q[n]; x3 = [S^; Q] (3, modes)
-    w3 = w.copy()
-    w3[:, 2] = w[:, 0] * h0[0] + w[:, 1] * h0[1] + w[:, 2]
-    x3 = np.zeros((3, modes))
-    if lo - 1 >= s:
-        x3[2] = force[lo - 1] @ shapes[lo - 1 - s]
-        x3[:2] = -h0 * x3[2]
-    hist = np.zeros((n_s - s, 3, modes))
-    out = np.zeros((n_s, na + 3 * nv))
-    pred = x3[:2]
-    for n in range(lo, n_s):
-        j = n - s
-        np.einsum("kjm,jm->km", w3, x3, out=pred)
-        zeta[i_r] = rr[n]
-        if damped:
-            np.matmul(rows[j], pred.T, out=y_mat)
-        else:
-            np.matmul(rows[j], pred[0], out=y_mat)
-        res = out[n]
-        np.matmul(mn[j], zeta, out=res)
-        zeta[i_x] = res[na:]
-        np.matmul(res[:na], shapes[j], out=x3[2])
-        hist[j] = x3
-    force[lo:] = out[lo:, :na]
-    u[lo:] = out[lo:, na : na + nv]
-    v[lo:] = out[lo:, na + nv : na + 2 * nv]
-    a[lo:] = out[lo:, na + 2 * nv :]
-    q = hist[:, :2] + h0 * hist[:, 2:]
-    if lo > s:  # the first window sample was not stepped: the bridge at rest there
-        q[: lo - s] = 0.0
-    return u, v, a, force, q[:, 0], q[:, 1]
+    n_s, s = cross.steps, cross.start
+    out = np.empty((3 * nv + na, 1, n_s))
+    force = np.empty((1, n_s, na))
+    modal = np.empty((1, n_s - s, 2, w.shape[2]))
+    coupled_passes(
+        out,
+        force,
+        modal,
+        np.concatenate([u0, v0])[None],
+        np.ascontiguousarray(np.hstack([r, rd]))[None],
+        cross.dt,
+        np.zeros(1, dtype=np.int64),
+        *(np.ascontiguousarray(x[None]) for x in arrays),
+        np.zeros(1, dtype=np.int64),
+        s,
+        np.ascontiguousarray(cross.rows[None]),
+        np.ascontiguousarray(np.concatenate([cross.gu, cross.gd], axis=1)[None]),
+        np.ascontiguousarray(w[None]),
+        np.ascontiguousarray(h0[None]),
+        True,
+    )
+    u, v, a = (out[i * nv : (i + 1) * nv, 0].T for i in range(3))
+    return u, v, a, force[0], modal[0, :, 0], modal[0, :, 1]
 
 
 def _iterative(cross, lin, integ, r, rd, u0, v0, tol, max_iterations):

@@ -74,6 +74,8 @@ def _solve_small(a, b):  # pragma: no cover - compiled
 @numba.njit(cache=True)
 def coupled_passes(
     out,
+    force_out,
+    modal_out,
     x0,
     road,
     dt,
@@ -98,6 +100,7 @@ def coupled_passes(
     flex,
     stepw,
     h0,
+    rest_start,
 ):  # pragma: no cover - compiled
     """Coupled Newmark passes of linear vehicles over modal bridges, pass by pass.
 
@@ -107,46 +110,60 @@ def coupled_passes(
     out : (3d + c, P, n) float
         Written: vehicle displacements, velocities, accelerations (d each) and the
         bridge displacement under each contact [m] (0 off the window) per sample.
+    force_out : (P, n, c)
+        Written: contact forces on the bridge [N] (negative: compression).
+    modal_out : (P, nb, 2, m)
+        Written: modal displacements and velocities in the window.
     x0 : (P, 2d)
         Displacements and velocities ``[u, v]`` at sample 0 (the accelerations
         follow from the equation of motion on the road).
-    road : (P, n, c)
-        Road elevation under each contact [m].
+    road : (P, n, 2c)
+        Road elevation [m] and its rate [m s-1] under each contact.
     dt : float
         Time step [s].
     vehicle_of : (P,) int
-        Vehicle of each pass (index into the vehicle arrays).
+        Vehicle of each pass (index into the vehicle arrays, :func:`vehicle_step`).
     mass, damping, kinv : (V, d, d)
         ``M``, ``C`` and ``K_hat^-1`` of the vehicle's Newmark step.
-    bmat : (V, d, c)
-        ``K_hat^-1 T^T k_t``: displacement per unit contact displacement.
+    bmat : (V, d, 2c)
+        ``K_hat^-1 T^T [k_t, c_t]``: displacement per unit contact displacement and
+        rate.
     tmap : (V, c, d)
         Tyre map ``T``.
-    kt, static_load : (V, c)
-        Tyre stiffness [N m-1] and static contact load [N] per contact.
-    gam : (V, c, c)
-        ``k_t T bmat - diag(k_t)``.
-    zin, zstep, e0, e1, zout, pout : (V, 2d, 2d), (V, 2d, 2d), (V, 2d, c), (V, 2d, c),
-        (V, 3d, 2d), (V, 3d, c)
+    kt, static_load : (V, 2c), (V, c)
+        Tyre stiffness [N m-1] and damping [N s m-1] per contact; static contact load
+        [N].
+    gam : (V, c, 2c)
+        Contact force per unit contact displacement and rate within the step.
+    zin, zstep, e0, e1, zout, pout : (V, 2d, 2d), (V, 2d, 2d), (V, 2d, 2c),
+        (V, 2d, 2c), (V, 3d, 2d), (V, 3d, 2c)
         The vehicle on the rigid road in the real form of its diagonalised Newmark
         step (:func:`vehicle_step`): ``z = zin [u, v]``, ``z[k+1] = zstep z[k] + e0
-        p[k] + e1 p[k+1]``, ``[u, v, a][k] = zout z[k] + pout p[k]``.
+        rho[k] + e1 rho[k+1]``, ``[u, v, a][k] = zout z[k] + pout rho[k]``, with
+        ``rho = [p, p']`` the contacts' displacements and rates.
     path_of : (P,) int
         Wheel path of each pass (index into the bridge arrays).
     first : int
         First sample of the bridge window (the window is ``first .. first + nb``).
-    phi : (U, nb, c, m)
-        Mode shapes under each contact in the window (0 for a contact off the bridge).
-    flex : (U, nb, c, c)
-        ``G``: displacement under contact i per unit force at contact j within the
-        same step [m N-1].
+    phi : (U, nb, 2c, m)
+        Mode shapes under each contact in the window (0 for a contact off the
+        bridge), then the speed times their slopes (the convective part of the
+        contact rate).
+    flex : (U, nb, 2c, c)
+        Displacement and rate under contact i per unit force at contact j within the
+        same step (``Phi h0 Phi^T`` plus the static flexibility of the modes left out).
     stepw : (U, 2, 3, m), h0 : (U, 2, m)
         Modal Newmark step ``[q, q'][k+1] = stepw @ [q, q', Q][k] + h0 Q[k+1]``.
+    rest_start : bool
+        With the window at sample 0: the bridge at rest there (``q = 0``, the
+        convention of :mod:`bdpd.vbi.axles`) rather than displaced under the
+        initial load (``q = h0 Q``, :mod:`bdpd.vbi.single`).
     """
     n_pass = out.shape[1]
     n = out.shape[2]
     d = mass.shape[1]
-    c = kt.shape[1]
+    c = tmap.shape[1]
+    c2 = 2 * c
     nb = phi.shape[1]
     m = phi.shape[3]
     ns = 2 * d
@@ -157,13 +174,13 @@ def coupled_passes(
     v = np.empty(d)
     a = np.empty(d)
     u1 = np.empty(d)
+    v1 = np.empty(d)
     hv = np.empty(d)
     z = np.empty(ns)
     z1 = np.empty(ns)
-    pprev = np.empty(c)  # contact displacement at the previous sample
-    what = np.empty(c)
+    rho = np.empty(c2)  # contact displacements and rates at the previous sample
+    what = np.empty(c2)
     force = np.empty(c)
-    pc = np.empty(c)
     amat = np.empty((c, c))
     q = np.empty(m)
     qd = np.empty(m)
@@ -178,39 +195,48 @@ def coupled_passes(
             for jj in range(ns):
                 s += zin[iv, i, jj] * x0[ip, jj]
             z[i] = s
-        for ic in range(c):
-            pprev[ic] = road[ip, 0, ic]
+        for ic in range(c2):
+            rho[ic] = road[ip, 0, ic]
         for i in range(3 * d):  # [u, v] given, a from the equation of motion
             s = 0.0
             for jj in range(ns):
                 s += zout[iv, i, jj] * z[jj]
-            for ic in range(c):
-                s += pout[iv, i, ic] * pprev[ic]
+            for ic in range(c2):
+                s += pout[iv, i, ic] * rho[ic]
             out[i, ip, 0] = s
         for i in range(d):
             out[i, ip, 0] = u[i] = x0[ip, i]
             out[d + i, ip, 0] = v[i] = x0[ip, d + i]
             a[i] = out[2 * d + i, ip, 0]
-        for i in range(c):
-            out[3 * d + i, ip, 0] = 0.0
+        for ic in range(c):
+            out[3 * d + ic, ip, 0] = 0.0
+            s = 0.0
+            sv = 0.0
+            for i in range(d):
+                s += tmap[iv, ic, i] * u[i]
+                sv += tmap[iv, ic, i] * v[i]
+            force[ic] = (
+                -static_load[iv, ic]
+                + kt[iv, ic] * (s - rho[ic])
+                + kt[iv, c + ic] * (sv - rho[c + ic])
+            )
+            force_out[ip, 0, ic] = force[ic]
         eigen = True  # z holds the state (off the bridge window)
         for i in range(m):
             q[i] = 0.0
             qd[i] = 0.0
             qf[i] = 0.0
-        if first == 0 and nb > 0:  # the bridge at rest under the initial load
-            for ic in range(c):
-                s = 0.0
-                for i in range(d):
-                    s += tmap[iv, ic, i] * u[i]
-                force[ic] = -static_load[iv, ic] + kt[iv, ic] * (s - road[ip, 0, ic])
+        if first == 0 and nb > 0:  # the initial load on the bridge
             for i in range(m):
                 s = 0.0
                 for ic in range(c):
                     s += phi[ig, 0, ic, i] * force[ic]
                 qf[i] = s
-                q[i] = h0[ig, 0, i] * s
-                qd[i] = h0[ig, 1, i] * s
+                if not rest_start:
+                    q[i] = h0[ig, 0, i] * s
+                    qd[i] = h0[ig, 1, i] * s
+                modal_out[ip, 0, 0, i] = q[i]
+                modal_out[ip, 0, 1, i] = qd[i]
         for k in range(1, n):
             j = k - first
             if j < 0 or j >= nb:
@@ -226,25 +252,37 @@ def coupled_passes(
                     s = 0.0
                     for jj in range(ns):
                         s += zstep[iv, i, jj] * z[jj]
-                    for ic in range(c):
-                        s += e0[iv, i, ic] * pprev[ic] + e1[iv, i, ic] * road[ip, k, ic]
+                    for ic in range(c2):
+                        s += e0[iv, i, ic] * rho[ic] + e1[iv, i, ic] * road[ip, k, ic]
                     z1[i] = s
                 for i in range(ns):
                     z[i] = z1[i]
+                for ic in range(c2):
+                    rho[ic] = road[ip, k, ic]
                 for ic in range(c):
-                    pprev[ic] = road[ip, k, ic]
                     out[3 * d + ic, ip, k] = 0.0
                 for i in range(3 * d):
                     s = 0.0
                     for jj in range(ns):
                         s += zout[iv, i, jj] * z[jj]
-                    for ic in range(c):
-                        s += pout[iv, i, ic] * pprev[ic]
+                    for ic in range(c2):
+                        s += pout[iv, i, ic] * rho[ic]
                     out[i, ip, k] = s
                 for i in range(d):
                     u[i] = out[i, ip, k]
                     v[i] = out[d + i, ip, k]
                     a[i] = out[2 * d + i, ip, k]
+                for ic in range(c):
+                    s = 0.0
+                    sv = 0.0
+                    for i in range(d):
+                        s += tmap[iv, ic, i] * u[i]
+                        sv += tmap[iv, ic, i] * v[i]
+                    force_out[ip, k, ic] = (
+                        -static_load[iv, ic]
+                        + kt[iv, ic] * (s - rho[ic])
+                        + kt[iv, c + ic] * (sv - rho[c + ic])
+                    )
                 continue
             eigen = False
             # vehicle: history part of the step, u_hat = K_hat^-1 (M (..) + C (..))
@@ -259,6 +297,7 @@ def coupled_passes(
                 for jj in range(d):
                     s += kinv[iv, i, jj] * hv[jj]
                 u1[i] = s
+                v1[i] = a1c * (s - u[i]) - v[i]
             for i in range(m):  # predicted modal state
                 qh[i] = (
                     stepw[ig, 0, 0, i] * q[i]
@@ -270,40 +309,47 @@ def coupled_passes(
                     + stepw[ig, 1, 1, i] * qd[i]
                     + stepw[ig, 1, 2, i] * qf[i]
                 )
-            for ic in range(c):
+            for ic in range(c):  # predicted contact displacement and rate
                 s = 0.0
+                sr = 0.0
                 for i in range(m):
                     s += phi[ig, j, ic, i] * qh[i]
+                    sr += phi[ig, j, ic, i] * qdh[i] + phi[ig, j, c + ic, i] * qh[i]
                 what[ic] = s
+                what[c + ic] = sr
             for ic in range(c):  # contact forces: (I - gam G) F = rhs
                 s = 0.0
+                sv = 0.0
                 for i in range(d):
                     s += tmap[iv, ic, i] * u1[i]
-                rhs = -static_load[iv, ic] + kt[iv, ic] * s
-                for jc in range(c):
+                    sv += tmap[iv, ic, i] * v1[i]
+                rhs = -static_load[iv, ic] + kt[iv, ic] * s + kt[iv, c + ic] * sv
+                for jc in range(c2):
                     rhs += gam[iv, ic, jc] * (road[ip, k, jc] + what[jc])
                 force[ic] = rhs
             for ic in range(c):
                 for jc in range(c):
                     s = 0.0
-                    for lc in range(c):
+                    for lc in range(c2):
                         s += gam[iv, ic, lc] * flex[ig, j, lc, jc]
                     amat[ic, jc] = (1.0 if ic == jc else 0.0) - s
             if c == 1:
                 force[0] = force[0] / amat[0, 0]
             else:
                 _solve_small(amat, force)
-            for ic in range(c):
+            for ic in range(c2):
                 s = what[ic]
                 for jc in range(c):
                     s += flex[ig, j, ic, jc] * force[jc]
-                out[3 * d + ic, ip, k] = s
-                pc[ic] = road[ip, k, ic] + s
-                pprev[ic] = pc[ic]
+                if ic < c:
+                    out[3 * d + ic, ip, k] = s
+                rho[ic] = road[ip, k, ic] + s
+            for ic in range(c):
+                force_out[ip, k, ic] = force[ic]
             for i in range(d):
                 s = u1[i]
-                for ic in range(c):
-                    s += bmat[iv, i, ic] * pc[ic]
+                for ic in range(c2):
+                    s += bmat[iv, i, ic] * rho[ic]
                 du = s - u[i]
                 a[i] = a0c * du - a2c * v[i] - a[i]
                 v[i] = a1c * du - v[i]
@@ -318,6 +364,8 @@ def coupled_passes(
                 qf[i] = s
                 q[i] = qh[i] + h0[ig, 0, i] * s
                 qd[i] = qdh[i] + h0[ig, 1, i] * s
+                modal_out[ip, j, 0, i] = q[i]
+                modal_out[ip, j, 1, i] = qd[i]
 
 
 @numba.njit(cache=True)
@@ -550,17 +598,18 @@ def quarter_car_passes(
         flags[1, ip] = 1.0 if lost else 0.0
 
 
-def vehicle_step(m, c, k, tyre_map, kt, static_load, dt) -> tuple:
+def vehicle_step(m, c, k, tyre_map, kt, static_load, dt, *, ct=None) -> tuple:
     """Arrays of one linear vehicle for :func:`coupled_passes` (its vehicle arguments,
-    in order).
+    in order; :func:`quarter_car_passes` reads the same arrays).
 
-    ``m, c, k`` (d x d) the vehicle on rigid ground (tyre springs included),
-    ``tyre_map`` (c x d), ``kt`` and ``static_load`` (c,) [N m-1, N]. The rigid-road
-    step is the diagonalised Newmark step of :class:`bdpd.newmark.LTIIntegrator`
-    (``y = V^-1 [u, v]``, ``y[k+1] = lam y[k] + g0 f[k] + g1 f[k+1]``, the load
-    ``f = T^T k_t p``) in real form: a real eigenvalue's component is one real state,
-    a conjugate pair's is the real and imaginary part of one of them (the other is
-    its conjugate, so ``Re(V y)`` takes it twice).
+    ``m, c, k`` (d x d) the vehicle on rigid ground (tyre springs and dampers
+    included), ``tyre_map`` (c x d), ``kt``, ``static_load`` and ``ct`` (c,) [N m-1,
+    N, N s m-1; ``ct`` None: no tyre damping]. The rigid-road step is the
+    diagonalised Newmark step of :class:`bdpd.newmark.LTIIntegrator` (``y = V^-1 [u,
+    v]``, ``y[k+1] = lam y[k] + g0 f[k] + g1 f[k+1]``, the load ``f = T^T (k_t p +
+    c_t p')``) in real form: a real eigenvalue's component is one real state, a
+    conjugate pair's is the real and imaginary part of one of them (the other is its
+    conjugate, so ``Re(V y)`` takes it twice).
     """
     from bdpd.newmark import integrator
 
@@ -568,19 +617,23 @@ def vehicle_step(m, c, k, tyre_map, kt, static_load, dt) -> tuple:
     m, c, k = (np.asarray(x, dtype=float) for x in (m, c, k))
     t = np.asarray(tyre_map, dtype=float)
     kt = np.asarray(kt, dtype=float)
-    d = m.shape[0]
+    ct = np.zeros_like(kt) if ct is None else np.asarray(ct, dtype=float)
+    d, nc = m.shape[0], t.shape[0]
     kinv = np.linalg.inv(k + a0c * m + a1c * c)
-    bmat = kinv @ (t.T * kt)
-    gam = kt[:, None] * (t @ bmat) - np.diag(kt)
+    bmat = kinv @ np.hstack([t.T * kt, t.T * ct])  # (d, 2c)
+    # F = -P + k_t (T u - p) + c_t (T v - p'), v = a1 (u - u_prev) - v_prev
+    gam = (kt[:, None] + a1c * ct[:, None]) * (t @ bmat) - np.hstack(
+        [np.diag(kt), np.diag(ct)]
+    )
     integ = integrator(m, c, k, dt)
-    load = t.T * kt  # (d, c): DOF loads per unit contact displacement
+    load = np.hstack([t.T * kt, t.T * ct])  # (d, 2c): DOF loads per unit [p, p']
     minv = integ.minv
     # [u, v, a] from the components: a = M^-1 (f - K u - C v)
     rows = np.vstack([integ.vec, -minv @ np.hstack([k, c]) @ integ.vec])
     ge0, ge1 = integ.g0 @ load, integ.g1 @ load
     ns = 2 * d
     zin, zstep = np.zeros((ns, ns)), np.zeros((ns, ns))
-    e0, e1 = np.zeros((ns, t.shape[0])), np.zeros((ns, t.shape[0]))
+    e0, e1 = np.zeros((ns, 2 * nc)), np.zeros((ns, 2 * nc))
     zout = np.zeros((3 * d, ns))
     s = 0
     for j, lam in enumerate(integ.lam):
@@ -602,14 +655,14 @@ def vehicle_step(m, c, k, tyre_map, kt, static_load, dt) -> tuple:
         raise ValueError(
             "the vehicle's Newmark step has an unpaired complex eigenvalue"
         )
-    pout = np.vstack([np.zeros((2 * d, t.shape[0])), minv @ load])
+    pout = np.vstack([np.zeros((2 * d, 2 * nc)), minv @ load])
     return (
         m,
         c,
         kinv,
         bmat,
         t,
-        kt,
+        np.concatenate([kt, ct]),
         np.asarray(static_load, dtype=float),
         gam,
         zin,
