@@ -67,6 +67,7 @@ def test_general_kernel_equals_the_multi_axle_solver(road):
         cross.start,
         np.ascontiguousarray(cross.rows[None]),
         np.ascontiguousarray(np.concatenate([cross.gu, cross.gd], axis=1)[None]),
+        np.ones((1, cross.steps - cross.start, na), dtype=bool),
         np.ascontiguousarray(w[None]),
         np.ascontiguousarray(h0[None]),
         True,
@@ -118,6 +119,7 @@ def test_general_kernel_equals_the_quarter_car_kernel(road):
                     None, :, :, None
                 ]
             ),
+            np.ones((1, path.samples_on_bridge, 1), dtype=bool),
             np.ascontiguousarray(path.step[None]),
             np.ascontiguousarray(path.h0[None]),
             False,

@@ -78,6 +78,9 @@ def _coupled(cross, lin, integ, r, rd, u0, v0, damped):
         s,
         np.ascontiguousarray(cross.rows[None]),
         np.ascontiguousarray(np.concatenate([cross.gu, cross.gd], axis=1)[None]),
+        np.ascontiguousarray(
+            np.any(cross.rows != 0.0, axis=2).reshape(1, -1, 2, na).any(axis=2)
+        ),
         np.ascontiguousarray(w[None]),
         np.ascontiguousarray(h0[None]),
         True,

@@ -94,10 +94,12 @@ def coupled_passes(
     e1,
     zout,
     pout,
+    zpair,
     path_of,
     first,
     phi,
     flex,
+    on,
     stepw,
     h0,
     rest_start,
@@ -141,6 +143,9 @@ def coupled_passes(
         step (:func:`vehicle_step`): ``z = zin [u, v]``, ``z[k+1] = zstep z[k] + e0
         rho[k] + e1 rho[k+1]``, ``[u, v, a][k] = zout z[k] + pout rho[k]``, with
         ``rho = [p, p']`` the contacts' displacements and rates.
+    zpair : (V, 2d) int
+        The state paired with each in ``zstep``'s 2 x 2 blocks (itself: a 1 x 1
+        block); the other entries of ``zstep`` are zero.
     path_of : (P,) int
         Wheel path of each pass (index into the bridge arrays).
     first : int
@@ -152,6 +157,9 @@ def coupled_passes(
     flex : (U, nb, 2c, c)
         Displacement and rate under contact i per unit force at contact j within the
         same step (``Phi h0 Phi^T`` plus the static flexibility of the modes left out).
+    on : (U, nb, c) bool
+        Whether a contact's rows of ``phi`` are non-zero (the modal sums skip the
+        others: the same sums, without their exact zeros).
     stepw : (U, 2, 3, m), h0 : (U, 2, m)
         Modal Newmark step ``[q, q'][k+1] = stepw @ [q, q', Q][k] + h0 Q[k+1]``.
     rest_start : bool
@@ -248,10 +256,14 @@ def coupled_passes(
                             s += zin[iv, i, jj] * u[jj] + zin[iv, i, d + jj] * v[jj]
                         z[i] = s
                     eigen = True
-                for i in range(ns):
-                    s = 0.0
-                    for jj in range(ns):
-                        s += zstep[iv, i, jj] * z[jj]
+                for i in range(ns):  # zstep is block diagonal: 1x1 and 2x2 blocks
+                    jp = zpair[iv, i]
+                    if jp < i:
+                        s = zstep[iv, i, jp] * z[jp] + zstep[iv, i, i] * z[i]
+                    elif jp > i:
+                        s = zstep[iv, i, i] * z[i] + zstep[iv, i, jp] * z[jp]
+                    else:
+                        s = zstep[iv, i, i] * z[i]
                     for ic in range(c2):
                         s += e0[iv, i, ic] * rho[ic] + e1[iv, i, ic] * road[ip, k, ic]
                     z1[i] = s
@@ -312,9 +324,10 @@ def coupled_passes(
             for ic in range(c):  # predicted contact displacement and rate
                 s = 0.0
                 sr = 0.0
-                for i in range(m):
-                    s += phi[ig, j, ic, i] * qh[i]
-                    sr += phi[ig, j, ic, i] * qdh[i] + phi[ig, j, c + ic, i] * qh[i]
+                if on[ig, j, ic]:  # (a contact off the bridge has zero rows)
+                    for i in range(m):
+                        s += phi[ig, j, ic, i] * qh[i]
+                        sr += phi[ig, j, ic, i] * qdh[i] + phi[ig, j, c + ic, i] * qh[i]
                 what[ic] = s
                 what[c + ic] = sr
             for ic in range(c):  # contact forces: (I - gam G) F = rhs
@@ -358,10 +371,14 @@ def coupled_passes(
                 out[d + i, ip, k] = v[i]
                 out[2 * d + i, ip, k] = a[i]
             for i in range(m):
-                s = 0.0
-                for ic in range(c):
-                    s += phi[ig, j, ic, i] * force[ic]
-                qf[i] = s
+                qf[i] = 0.0
+            for ic in range(c):
+                if on[ig, j, ic]:
+                    fc = force[ic]
+                    for i in range(m):
+                        qf[i] += phi[ig, j, ic, i] * fc
+            for i in range(m):
+                s = qf[i]
                 q[i] = qh[i] + h0[ig, 0, i] * s
                 qd[i] = qdh[i] + h0[ig, 1, i] * s
                 modal_out[ip, j, 0, i] = q[i]
@@ -389,6 +406,7 @@ def quarter_car_passes(
     e1,
     zout,
     pout,
+    zpair,
     path_of,
     first,
     phi,
@@ -655,6 +673,11 @@ def vehicle_step(m, c, k, tyre_map, kt, static_load, dt, *, ct=None) -> tuple:
         raise ValueError(
             "the vehicle's Newmark step has an unpaired complex eigenvalue"
         )
+    zpair = np.arange(ns)  # each state's partner in its 2 x 2 block of zstep
+    for i in range(ns):
+        for j in np.flatnonzero(zstep[i]):
+            if j != i:
+                zpair[i] = j
     pout = np.vstack([np.zeros((2 * d, 2 * nc)), minv @ load])
     return (
         m,
@@ -671,6 +694,7 @@ def vehicle_step(m, c, k, tyre_map, kt, static_load, dt, *, ct=None) -> tuple:
         e1,
         zout,
         pout,
+        zpair,
     )
 
 
