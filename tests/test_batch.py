@@ -114,7 +114,7 @@ def test_run_pairs_equals_the_per_pass_path(kind):
     for i, s in enumerate(rows):
         ref = pair_by_passes(resolve(s), seed=i, carpet=carpet, cache=cache)
         peak = np.max(np.abs(ref.bdpd))
-        # round-off of the accelerations carried through the inversion [<= 8.7e-10
+        # round-off of the accelerations carried through the inversion [<= 5.7e-10
         # of the peak; <= 1e-16 m where the BDPD is exactly zero]
         if peak == 0:
             assert np.max(np.abs(batch[i].bdpd)) <= 1e-15

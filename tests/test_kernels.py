@@ -82,8 +82,9 @@ def test_general_kernel_equals_the_multi_axle_solver(road):
 
 BOUNDS = (5e-12, 5e-12, 1e-11, 1e-11, 5e-10, 5e-12, 1e-13)
 """Of u_b, u_a, v_b, v_a, a_b, a_a, w_b [measured: 7e-13, 1.2e-13, 2.1e-12, 1.3e-13,
-4.9e-11, 6.2e-13, 1e-14]: the body acceleration is the Newmark recurrence's
-``a = 4/dt^2 du - 4/dt v - a``, whose round-off walks (as in test_batch)."""
+3.1e-11, 5.4e-13, 1e-14]: the general kernel records the Newmark recurrence's
+``a = 4/dt^2 du - 4/dt v - a``, whose round-off walks (as in test_batch), the
+quarter-car kernel the equation of motion's."""
 
 
 def test_general_kernel_equals_the_quarter_car_kernel(road):

@@ -95,6 +95,7 @@ def coupled_passes(
     zout,
     pout,
     zpair,
+    stiffness,
     path_of,
     first,
     phi,
@@ -146,6 +147,8 @@ def coupled_passes(
     zpair : (V, 2d) int
         The state paired with each in ``zstep``'s 2 x 2 blocks (itself: a 1 x 1
         block); the other entries of ``zstep`` are zero.
+    stiffness : (V, d, d)
+        ``K`` (read by :func:`quarter_car_passes` only).
     path_of : (P,) int
         Wheel path of each pass (index into the bridge arrays).
     first : int
@@ -407,6 +410,7 @@ def quarter_car_passes(
     zout,
     pout,
     zpair,
+    stiffness,
     path_of,
     first,
     phi,
@@ -441,6 +445,10 @@ def quarter_car_passes(
         iv = vehicle_of[ip]
         ig = path_of[ip]
         mb, ms, cb = mass[iv, 0, 0], mass[iv, 1, 1], damping[iv, 0, 0]
+        c00, c01 = damping[iv, 0, 0], damping[iv, 0, 1]
+        c10, c11 = damping[iv, 1, 0], damping[iv, 1, 1]
+        s00, s01 = stiffness[iv, 0, 0], stiffness[iv, 0, 1]
+        s10, s11 = stiffness[iv, 1, 0], stiffness[iv, 1, 1]
         k00, k01 = kinv[iv, 0, 0], kinv[iv, 0, 1]
         k10, k11 = kinv[iv, 1, 0], kinv[iv, 1, 1]
         kt0, p0 = kt[iv, 0], static_load[iv, 0]
@@ -599,14 +607,22 @@ def quarter_car_passes(
             vb = a1c * (ub1 - ub) - vb
             va = a1c * (ua1 - ua) - va
             ub, ua, ab, aa = ub1, ua1, ab1, aa1
-            chk += (ub + ua + vb + va + ab + aa + w) * 0.0
+            # the recorded accelerations from the equation of motion, M a = T^T k_t
+            # p - C v - K u: equal to the recurrence's in exact arithmetic, without
+            # its round-off walking from step to step (the step itself keeps the
+            # recurrence, as bdpd.vbi.single._coupled)
+            eb = -(c00 * vb + c01 * va) - (s00 * ub + s01 * ua)
+            ea = kt0 * pprev - (c10 * vb + c11 * va) - (s10 * ub + s11 * ua)
+            ab_out = eb / mb
+            aa_out = ea / ms
+            chk += (ub + ua + vb + va + ab + aa + ab_out + aa_out + w) * 0.0
             lost = lost or -p0 + kt0 * ((ua - rk) - w) > 0.0
             out[0, ip, k] = ub
             out[1, ip, k] = ua
             out[2, ip, k] = vb
             out[3, ip, k] = va
-            out[4, ip, k] = ab
-            out[5, ip, k] = aa
+            out[4, ip, k] = ab_out
+            out[5, ip, k] = aa_out
             for i in range(m):
                 s = phi[ig, j, 0, i] * f
                 qf[i] = s
@@ -695,6 +711,7 @@ def vehicle_step(m, c, k, tyre_map, kt, static_load, dt, *, ct=None) -> tuple:
         zout,
         pout,
         zpair,
+        k,
     )
 
 
