@@ -1,10 +1,10 @@
-"""Compiled step loops (numba) of the batched coupled solver.
+"""Compiled loops (numba) of the batched passes and their post-processing.
 
 The coupled vehicle-bridge recurrence is a scalar recurrence per time step: ~20 modal
 updates and a few vehicle terms. In numpy each of its ~45 operations per step is a
 call on an array of passes x modes whose cost is the call, not the arithmetic (README
 "How it is fast": ~0.25 ms of CPU per pass in the loop against ~1.5e5 floating-point
-operations), so the loop is compiled with numba (``njit(cache=True)``, IEEE
+operations), so the loops are compiled with numba (``njit(cache=True)``, IEEE
 semantics: no ``fastmath``, so a pass gives the same bits whatever else is
 compiled or batched).
 
@@ -13,27 +13,33 @@ tyre contacts on a bridge in modal coordinates, with the wheel positions any seq
 (they enter only through the mode shapes sampled under each contact per step):
 
 * vehicle (Newmark average acceleration, as :func:`bdpd.vbi.single._coupled`):
-  ``K_hat u[n+1] = M (a0 u + a2 v + a)[n] + C (a1 u + v)[n] + T^T k_t p[n+1]`` with
-  ``p`` the contact displacement (road + bridge under the contact), ``T`` (c x d) the
-  tyre map, ``k_t`` the tyre stiffnesses; contact force on the bridge
-  ``F = -P + k_t (T u - p)`` (``P`` the static axle loads, up positive);
+  ``K_hat u[n+1] = M (a0 u + a2 v + a)[n] + C (a1 u + v)[n] + T^T (k_t p + c_t
+  p')[n+1]`` with ``p`` the contact displacement (road + bridge under the contact),
+  ``p'`` its rate, ``T`` (c x d) the tyre map, ``k_t``, ``c_t`` the tyre stiffnesses
+  and dampers; contact force on the bridge ``F = -P + k_t (T u - p) + c_t (T v -
+  p')`` (``P`` the static axle loads, up positive);
 * bridge (each mode's Newmark step, :func:`bdpd.vbi.path.modal_step`): the predicted
-  modal state ``q_hat = W [q, q', Q][n]``, the displacement under the contacts
-  ``w = Phi q_hat + G F[n+1]`` with ``G`` (c x c) the flexibility between the contacts
-  within the step (``Phi h0 Phi^T`` plus the static flexibility of the modes left
-  out); so each step solves the c x c system ``(I - gam G) F = -P + k_t T u_hat +
-  gam (r + Phi q_hat)``, ``gam = k_t T K_hat^-1 T^T k_t - k_t``;
-* off the bridge (approach, run-out) the same step with ``w = 0``: the vehicle on the
-  rigid road.
+  modal state ``q_hat = W [q, q', Q][n]``, the displacement and rate under the
+  contacts ``[w, w'] = [Phi q_hat, Phi q'_hat + v Phi' q_hat] + G F[n+1]`` with ``G``
+  (2c x c) the displacement and rate under each contact per unit force at each
+  contact within the step (``Phi h0 Phi^T`` plus the static flexibility of the modes
+  left out); so each step solves the c x c system ``(I - gam G) F = F_hat + gam (r +
+  w_hat)`` (``gam``: contact force per unit contact displacement and rate);
+* off the bridge (approach, run-out) the vehicle on the rigid road, by the real form
+  of its diagonalised Newmark step (as :class:`bdpd.newmark.LTIIntegrator`).
+
+:func:`quarter_car_passes` is the same for the quarter car, written out in scalars;
+:func:`quarter_car_ap` the quarter car's inversion; :class:`GridSpline` the spline of
+:func:`bdpd.difference.on_grid` for many passes at the same positions.
 
 Passes are the outermost loop and each is computed from its own inputs only, in a
 fixed order of operations: a pass's result is bit-for-bit independent of the other
 passes of the call (batch invariance by construction).
 
-Numba caches the compiled code next to this file (``__pycache__``) or, where that is
-not writable (a read-only install), in ``NUMBA_CACHE_DIR`` if set, else numba's
-per-user cache directory: set ``NUMBA_CACHE_DIR`` to a writable shared directory on a
-cluster so that jobs do not compile again (README "How it is fast").
+Numba caches the compiled code in ``NUMBA_CACHE_DIR`` if set, else next to this file
+(``__pycache__``) where that is writable, else in numba's per-user cache directory:
+set ``NUMBA_CACHE_DIR`` to a writable shared directory on a cluster or for a
+read-only install so that jobs do not compile again (README "How it is fast").
 """
 
 from __future__ import annotations
