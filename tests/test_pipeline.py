@@ -47,7 +47,7 @@ def test_runtime_grows_with_rows_and_span():
     study = cartesian([10.0, 20.0])
     times = [
         resources.evaluate_runtime(study, DEFAULTS, rows=n)
-        for n in (1, 10, 100, 1000, 10_000)
+        for n in (1, 10, 100, 1000, 100_000)
     ]
     assert times == sorted(times) and times[-1] > times[0]
     short, long = cartesian([10.0]), cartesian([10.0, 30.0])
@@ -218,3 +218,17 @@ def test_detection_analysis_costs_its_crack_signatures():
     plate = {"bridge": {"model": "plate", "span": 10.0}}  # a bridge costs seconds
     peak = study(detectors=["bdpd_peak"], scan={"positions": 2})
     assert resources.post_runtime(scan, plate) > resources.post_runtime(peak, plate)
+
+
+def test_new_crack_depths_cost_the_family_route():
+    """A beam study that varies only the crack depth gets its damaged bridges from
+    the crack's family (cheap per row, prepared once); a new crack position is a new
+    family, so each row builds its bridge in full."""
+    depth = resources.evaluation_cost(sobol(), DEFAULTS)
+    at = {"damage.at": {"dist": "uniform", "low": 0.2, "high": 0.8}}
+    moved = resources.evaluation_cost(
+        parse_study("s", {"design": "sobol", "n_base": 8, "factors": at}, DEFAULTS),
+        DEFAULTS,
+    )
+    assert depth.per_row_s < moved.per_row_s
+    assert depth.setup_s >= resources.JOB_START_S + resources.CRACK_FAMILY_S

@@ -28,19 +28,26 @@ from bdpd.study.spec import (
 
 JOB_START_S = 20.0
 """Start-up of a job [s]: Python, Snakemake and bdpd imports, reading the inputs."""
-PAIR_S = 0.008
+PAIR_S = 0.004
 """One pair of passes [s] (beam, or plate with 20 modes) over :data:`REF_STEPS`, in
-the batched kernel (:func:`bdpd.scenario.run_pairs`): measured 5-7 ms of CPU per pair
-by ``benchmarks/bench_batch.py`` on a busy machine."""
+the batched, compiled kernels (:func:`bdpd.scenario.run_pairs`): measured 1.5 ms of
+CPU per pair at one crack depth by ``benchmarks/bench_batch.py`` on a quiet machine
+(4.8 ms with the numpy kernel), more on a busy one."""
 REF_STEPS = 4400
 """Time steps of the reference pass: (100 m approach + 10 m span) / (25 m/s x 1 ms)."""
 CROSSING_S = {"beam": 0.015, "plate": 7.0}
 """Building one bridge [s] (FE model, modes, static flexibility: no influence matrix
-in the batched kernel): a beam of 100 elements (measured 7 ms of CPU), a plate of
+in the batched kernel): a beam of 100 elements (measured 5.6-7 ms of CPU), a plate of
 100 x 10 elements."""
+CRACKED_BEAM_S = 0.004
+"""A cracked beam for a new depth from its crack's family [s]
+(:mod:`bdpd.cracked_bridge`; 100 elements: measured 2.3 ms of CPU by
+``benchmarks/bench_damage.py``)."""
+CRACK_FAMILY_S = 0.05
+"""Preparing a crack's family once per job [s] (measured 18-28 ms of CPU)."""
 PLATE_PATH_S = 0.004
 """Sampling a plate's modes along a new wheel track [s] (20 x 10 elements: measured
-3.6 ms of CPU), per pass of a plate study."""
+2.3-3.6 ms of CPU), per pass of a plate study."""
 BATCH_MB = 150.0
 """Memory of one block of rows in the batched kernel (:data:`bdpd.study.evaluate.BLOCK`
 rows, two passes of 4401 samples each) [MB]."""
@@ -159,7 +166,14 @@ def evaluation_cost(study: StudyLike, defaults: Mapping) -> EvaluationCost:
     else:
         model = resolve(study_scenario(defaults, study))["bridge"]["model"]
         setup = 2 * unit.crossing_s
-        per_row = unit.pair_s + crossings_rebuilt(study, model) * unit.crossing_s
+        varied = {p for p in study.factor_names() if p.startswith(CROSSING_KEYS)}
+        if model == "beam" and varied == {"damage.depth"}:
+            # a new depth of one crack: from the crack's family, prepared once
+            setup += CRACK_FAMILY_S
+            scale = unit.crossing_s / CROSSING_S["beam"]  # the mesh's size
+            per_row = unit.pair_s + CRACKED_BEAM_S * scale
+        else:
+            per_row = unit.pair_s + crossings_rebuilt(study, model) * unit.crossing_s
     return EvaluationCost(
         JOB_START_S + setup,
         per_row,
