@@ -232,3 +232,26 @@ def test_new_crack_depths_cost_the_family_route():
     )
     assert depth.per_row_s < moved.per_row_s
     assert depth.setup_s >= resources.JOB_START_S + resources.CRACK_FAMILY_S
+
+
+def test_cartesian_replicates_reuse_their_bridges():
+    """Replicates of a Cartesian design repeat its damage levels, so a chunk builds
+    one damaged bridge per level, not per row: many replicates cost little more."""
+    levels = {"damage.depth": [0.1, 0.2, 0.3]}
+    plate = {"bridge": {"model": "plate", "elements": 20}}  # a bridge costs seconds
+
+    def runtime(replicates):
+        study = parse_study(
+            "c",
+            {"design": "cartesian", "levels": levels, "replicates": replicates},
+            plate,
+        )
+        assert resources.distinct_bridges(study) == 3
+        return resources.evaluate_runtime(study, plate, rows=3 * replicates)
+
+    few, many = runtime(2), runtime(200)
+    mc = parse_study(
+        "m", {"design": "monte_carlo", "samples": 600, "factors": DEPTH}, plate
+    )
+    assert resources.distinct_bridges(mc) is None
+    assert few <= many < resources.evaluate_runtime(mc, plate, rows=600)

@@ -86,6 +86,24 @@ class EvaluationCost(NamedTuple):
     """One design row [s]."""
     mem_mb: float
     """Peak memory [MB]."""
+    bridge_s: float = 0.0
+    """The part of ``per_row_s`` that builds the bridges a row cannot reuse [s]."""
+    designs: int | None = None
+    """Distinct bridge-defining level combinations of a Cartesian design (its rows
+    repeat them: replicates, other factors), whose bridges a job builds once each;
+    None when every row may define its own bridge."""
+
+
+def distinct_bridges(study: Study) -> int | None:
+    """Distinct combinations of the bridge-defining levels of a Cartesian design
+    (None for sampled designs, whose factors are continuous)."""
+    if not isinstance(study, CartesianStudy):
+        return None
+    count = 1
+    for path, values in study.levels.items():
+        if path.startswith(CROSSING_KEYS):
+            count *= len(values)
+    return count
 
 
 def extreme(study: Study, base: Mapping, path: str, pick: Callable) -> float:
@@ -170,16 +188,25 @@ def evaluation_cost(study: StudyLike, defaults: Mapping) -> EvaluationCost:
         if model == "beam" and varied == {"damage.depth"}:
             # a new depth of one crack: from the crack's family, prepared once
             setup += CRACK_FAMILY_S
-            scale = unit.crossing_s / CROSSING_S["beam"]  # the mesh's size
-            per_row = unit.pair_s + CRACKED_BEAM_S * scale
+            bridge = CRACKED_BEAM_S * unit.crossing_s / CROSSING_S["beam"]
         else:
-            per_row = unit.pair_s + crossings_rebuilt(study, model) * unit.crossing_s
-    return EvaluationCost(
-        JOB_START_S + setup,
-        per_row,
+            bridge = crossings_rebuilt(study, model) * unit.crossing_s
+        return EvaluationCost(
+            JOB_START_S + setup,
+            unit.pair_s + bridge,
+            _job_mb(unit),
+            bridge_s=bridge,
+            designs=distinct_bridges(study),
+        )
+    return EvaluationCost(JOB_START_S + setup, per_row, _job_mb(unit))
+
+
+def _job_mb(unit: UnitCosts) -> float:
+    """Peak memory of an evaluation job [MB]: a block of rows and the cache."""
+    return (
         BASE_MB
         + BATCH_MB * unit.steps / REF_STEPS
-        + CACHED_CROSSINGS * unit.crossing_mb,
+        + CACHED_CROSSINGS * unit.crossing_mb
     )
 
 
@@ -195,9 +222,12 @@ def megabytes(mb: float) -> int:
 
 
 def evaluate_runtime(study: StudyLike, defaults: Mapping, *, rows: int) -> int:
-    """Minutes for one chunk of ``rows`` rows: setup + rows x cost per row."""
+    """Minutes for one chunk of ``rows`` rows: setup + rows x cost per row, with the
+    bridges of a Cartesian design built once per distinct level combination."""
     cost = evaluation_cost(study, defaults)
-    return minutes(cost.setup_s + rows * cost.per_row_s)
+    bridges = rows if cost.designs is None else min(rows, cost.designs)
+    seconds = cost.setup_s + rows * (cost.per_row_s - cost.bridge_s)
+    return minutes(seconds + bridges * cost.bridge_s)
 
 
 def evaluate_mem_mb(study: StudyLike, defaults: Mapping) -> int:
