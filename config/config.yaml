@@ -78,7 +78,9 @@ studies:
   # healthy sets (fit the detectors / set the threshold / measure false alarms) and
   # damaged campaigns for POD only. Blind detectors see the BDPD and the nominal
   # models; oracle_matched knows the true crack and bridge (a bound, not a method).
-  # Heavier versions: --configfile config/config.yaml config/full.yaml.
+  # How many passes overcome wander (detection_passes) and what the owner faces
+  # (detection_field) are in config/full.yaml (minutes each, not part of the default
+  # run): --configfile config/config.yaml config/full.yaml.
   detection:                        # beyond the paper: POD and false alarms, single passes
     design: detection
     depths: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]
@@ -90,37 +92,6 @@ studies:
     uncertainty: {truck_sd: 0.1, wander_sigma: 0.25}
     measurement: {snr_db: 60.0}
     chunk_size: 1200
-
-  detection_passes:                 # beyond the paper: how many passes overcome wander?
-    design: detection
-    depths: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]
-    pairs: 100
-    passes: [1, 4, 16, 64]
-    detectors: [bdpd_peak, scan, mahalanobis, oracle_matched]
-    uncertainty: {truck_sd: 0.1, wander_sigma: 0.25}
-    measurement: {snr_db: 60.0}
-    chunk_size: 400
-
-  detection_field:                  # what the owner faces: a crack at 0.3 L, a model
-    # 2 % off in EI that also changes 2 % between visits, 4 roads, every pass entering
-    # from a 100 m lead-in, inverted from rest with the approach drift removal
-    # (reduced: README's numbers are from the config/full.yaml version, 60 campaigns,
-    # 4 / 16 / 64 passes and 4 roads: 17 min of evaluation on 2 busy cores)
-    design: detection
-    depths: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]
-    pairs: 30
-    passes: [16]
-    roads: 2
-    damage_at: 0.3
-    detectors: [bdpd_peak, scan, mahalanobis, oracle_matched]
-    uncertainty:
-      truck_sd: 0.1
-      wander_sigma: 0.25
-      bridge_stiffness: {mean: 0.98, sd: 0.02, per: state}
-    measurement: {snr_db: 60.0}
-    road: {lead_in: 100.0}
-    inversion: {initial_conditions: zero, drift_removal: approach}
-    chunk_size: 240
 
   # --------------------------------------------------------------------------------
   bearing_vs_crack:                 # beyond the paper: a bearing's signature vs a crack's

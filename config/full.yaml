@@ -1,4 +1,4 @@
-# Opt-in heavy versions of the detection studies (README "Beyond the paper"), laid over
+# Opt-in detection studies (README "Beyond the paper"), minutes to hours each, laid over
 # config/config.yaml (both files: --configfile replaces the default one):
 #   snakemake -j2 all --configfile config/config.yaml config/full.yaml
 # Hours on 2 cores, not part of the default run.
@@ -7,14 +7,42 @@ studies:
     pairs: 2000
     healthy_pairs: 2000
     chunk_size: 2000
-  detection_passes:
+  detection_passes:                 # how many passes overcome wander? (README's numbers)
+    design: detection
+    depths: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]
+    pairs: 100
+    passes: [1, 4, 16, 64]
+    detectors: [bdpd_peak, scan, mahalanobis, oracle_matched]
+    uncertainty: {truck_sd: 0.1, wander_sigma: 0.25}
+    measurement: {snr_db: 60.0}
+    chunk_size: 400
+  detection_passes_long:            # the same question, 400 campaigns up to 256 passes
+    design: detection
+    depths: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]
     pairs: 400
     passes: [1, 4, 16, 64, 256]
+    detectors: [bdpd_peak, scan, mahalanobis, oracle_matched]
+    uncertainty: {truck_sd: 0.1, wander_sigma: 0.25}
+    measurement: {snr_db: 60.0}
     chunk_size: 400
-  detection_field:                  # the version of README "Beyond the paper"
+  detection_field:                  # what the owner faces (README's numbers): a crack at
+    # 0.3 L, a model 2 % off in EI that also changes 2 % between visits, 4 roads, every
+    # pass entering from a 100 m lead-in, inverted from rest with the approach drift
+    # removal (17 min of evaluation on 2 busy cores)
+    design: detection
+    depths: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]
     pairs: 60
     passes: [4, 16, 64]
     roads: 4
+    damage_at: 0.3
+    detectors: [bdpd_peak, scan, mahalanobis, oracle_matched]
+    uncertainty:
+      truck_sd: 0.1
+      wander_sigma: 0.25
+      bridge_stiffness: {mean: 0.98, sd: 0.02, per: state}
+    measurement: {snr_db: 60.0}
+    road: {lead_in: 100.0}
+    inversion: {initial_conditions: zero, drift_removal: approach}
     chunk_size: 360
   detection_owner:                  # crack anywhere in [0.2, 0.8] L, 8 roads
     design: detection
