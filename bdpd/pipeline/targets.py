@@ -27,7 +27,7 @@ class Figure:
 
 @dataclass(frozen=True)
 class Plot:
-    """A plot rule ``plot_<kind>``: the dataset it draws and the images it writes.
+    """A kind of study figure: the dataset it draws and the images it writes.
 
     Attributes
     ----------
@@ -92,7 +92,18 @@ PLOTS = {
         ),
     ),
 }
-"""The plot rules (``workflow/rules/plots.smk``), by kind."""
+"""The kinds of figure a study gets, each drawn by a :mod:`bdpd.plots` function."""
+
+PLOT_SETS = {
+    "detection": ("detection",),
+    "sobol_pair": ("sobol", "curves", "scatter"),
+    "sobol_function": ("sobol", "scatter"),
+    "summary_pair": ("summary", "curves", "scatter"),
+    "summary_function": ("summary", "scatter"),
+}
+"""The plot rules ``plots_<set>`` (``workflow/rules/plots.smk``): each draws every
+figure of a study of its set in one job (one interpreter start and one import of
+matplotlib and seaborn per study, not per figure), by kind of :data:`PLOTS`."""
 
 
 def result_path(name: str, file: str) -> str:
@@ -115,13 +126,21 @@ def analysis_of(study: StudyLike) -> str:
 
 def plots_of(study: StudyLike) -> list[str]:
     """The plot kinds (:data:`PLOTS`) drawn for a study."""
+    return list(PLOT_SETS[plot_set_of(study)])
+
+
+def plot_set_of(study: StudyLike) -> str:
+    """The entry of :data:`PLOT_SETS` that draws a study's figures."""
     study = as_study(study)
     if isinstance(study, DetectionStudy):
-        return ["detection"]
-    kinds = [analysis_of(study)]
-    if study.model == "pair":
-        kinds.append("curves")
-    return [*kinds, "scatter"]
+        return "detection"
+    model = "pair" if study.model == "pair" else "function"
+    return f"{analysis_of(study)}_{model}"
+
+
+def plot_output_key(kind: str, figure: Figure) -> str:
+    """Output name of an image in a ``plots_<set>`` rule: ``<kind>_<figure key>``."""
+    return f"{kind}_{figure.key}"
 
 
 def study_outputs(name: str, study: StudyLike) -> list[str]:

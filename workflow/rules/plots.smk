@@ -1,45 +1,65 @@
-# The figures of each study: one rule plot_<kind> per entry of bdpd.pipeline.targets.PLOTS
-# (the dataset it draws, the bdpd.plots function, the images and their report entries).
+# The figures of each study, all in one job per study: one rule plots_<set> per entry
+# of bdpd.pipeline.targets.PLOT_SETS (detection, Sobol or summary studies, of pairs or
+# of a test function), each drawing its kinds of bdpd.pipeline.targets.PLOTS (the
+# dataset each draws, the bdpd.plots function, the images and their report entries).
 
 
-def plot_outputs(kind):
-    """The images of a plot rule, each a report entry with its caption."""
-    plot = targets.PLOTS[kind]
+def studies_of_set(plot_set):
+    """The config's studies drawn by rule plots_<plot_set> (a wildcard constraint)."""
+    names = [n for n, spec in SPECS.items() if targets.plot_set_of(spec) == plot_set]
+    return "|".join(names) or "NO_STUDY"
+
+
+def plot_set_inputs(plot_set):
+    """The datasets the kinds of a set draw, by name (results/{study}/<name>.nc)."""
+    sources = dict.fromkeys(
+        targets.PLOTS[k].source for k in targets.PLOT_SETS[plot_set]
+    )
+    return {name: targets.result_path("{study}", f"{name}.nc") for name in sources}
+
+
+def plot_set_outputs(plot_set):
+    """The images of a set, each a report entry with its caption."""
     return {
-        figure.key: report(
+        targets.plot_output_key(kind, figure): report(
             targets.figure_path("{study}", figure),
             caption=f"../report/{figure.stem}.rst",
-            category=plot.category,
+            category=targets.PLOTS[kind].category,
             subcategory="{study}",
             labels={"study": "{study}", "figure": figure.label},
         )
-        for figure in plot.figures
+        for kind in targets.PLOT_SETS[plot_set]
+        for figure in targets.PLOTS[kind].figures
     }
 
 
-def plot_params(kind):
-    """The drawing function, the rerun triggers and what the captions quote."""
-    plot = targets.PLOTS[kind]
+def plot_set_params(plot_set):
+    """The kinds drawn, the rerun triggers and what the captions quote."""
+    kinds = targets.PLOT_SETS[plot_set]
     params = {
-        "draw": plot.draw,
+        "kinds": list(kinds),
         "code": DRAWING_VERSION,
         "evaluations": study_evaluations,
         "seed": config["seed"],
     }
-    return {**params, "study": study_json} if plot.needs_study else params
+    if any(targets.PLOTS[k].needs_study for k in kinds):
+        params["study"] = study_json
+    return params
 
 
-for _kind, _plot in targets.PLOTS.items():
+for _set in targets.PLOT_SETS:
 
     rule:
         name:
-            f"plot_{_kind}"
+            f"plots_{_set}"
         input:
-            **{_plot.source: targets.result_path("{study}", f"{_plot.source}.nc")},
+            **plot_set_inputs(_set),
         output:
-            **plot_outputs(_kind),
+            **plot_set_outputs(_set),
         log:
-            f"logs/{{study}}/plot_{_kind}.log",
+            "logs/{study}/plots.log",
+        wildcard_constraints:
+            study=studies_of_set(_set),
         conda:
             "../envs/bdpd.yaml"
         threads: 1
@@ -47,6 +67,6 @@ for _kind, _plot in targets.PLOTS.items():
             runtime=post_runtime,
             mem_mb=post_mem_mb,
         params:
-            **plot_params(_kind),
+            **plot_set_params(_set),
         script:
             "../scripts/plot.py"

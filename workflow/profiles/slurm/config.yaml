@@ -38,11 +38,11 @@ groups:
   sobol: post              # a study's analysis and its figures: one job per study
   summary: post
   detection: post
-  plot_sobol: post
-  plot_summary: post
-  plot_curves: post
-  plot_scatter: post
-  plot_detection: post
+  plots_detection: post
+  plots_sobol_pair: post
+  plots_sobol_function: post
+  plots_summary_pair: post
+  plots_summary_function: post
   paper_data: figures       # the paper figures: data and drawing
   paper_draw: figures
 group-components:         # how many independent groups one SLURM job may hold
