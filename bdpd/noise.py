@@ -142,13 +142,28 @@ def add_channel_noise(
             for k, g in zip(names, gens, strict=True)
         }
     x = _checks.finite_array("signals", signals, ndim=2)
+    return channel_noise_of_finite(x, snr_db=snr, seed=seed)
+
+
+def channel_noise_of_finite(x: np.ndarray, *, snr_db: float | None, seed: Seed):
+    """:func:`add_channel_noise` of a 2-D float array the caller knows is finite
+    (e.g. a pass the compiled kernel just flagged finite), without checking it again.
+
+    The same generators, draws and order as :func:`add_noise` of each row (its own
+    child of ``seed``), the same numbers bit for bit: ``x + sd * n`` is formed in
+    the output array (``n`` drawn into it, scaled and shifted in place).
+    """
+    snr = _snr(snr_db)
+    x = np.asarray(x, dtype=float)
     gens = spawn(seed, x.shape[0])
     if snr is None:
         return x.copy()
-    out = np.empty_like(x)
+    out = np.empty(x.shape)
     scale = 10.0 ** (-snr / 20.0)
     for i, g in enumerate(gens):  # add_noise of each row, without re-checking it
-        xi = x[i]
+        xi, oi = x[i], out[i]
         sd = float(np.sqrt(np.mean(xi * xi)) * scale) if xi.size else 0.0
-        out[i] = xi + sd * g.standard_normal(xi.shape)
+        g.standard_normal(out=oi)
+        oi *= sd
+        oi += xi
     return out

@@ -582,6 +582,55 @@ class Carpet:
         info = {"kind": "carpet_track", "y": yv, "carpet": self.describe()}
         return SampledProfile(self._x, z, info=info)
 
+    def track_elevations(self, y, x) -> np.ndarray:
+        """Elevations [m] of the tracks at transverse positions ``y`` [m] at the
+        longitudinal positions ``x`` [m]: ``out[k] = self.track(y[k]).elevation(x)``
+        bit for bit (the same blend of the two neighbouring grid tracks, formed for
+        every ``y`` at once, and the same linear interpolation along ``x``), without
+        building a profile object per track.
+
+        Parameters
+        ----------
+        y : array_like, shape (K,)
+            Transverse positions [m], each inside ``[y[0], y[-1]]``.
+        x : array_like, shape (N,)
+            Positions [m], finite, inside the carpet's ``[x[0], x[-1]]`` (1e-9 of
+            the length of tolerance, as :meth:`SampledProfile.elevation`).
+
+        Returns
+        -------
+        numpy.ndarray, shape (K, N)
+
+        Raises
+        ------
+        ValueError
+            As :meth:`track` and :meth:`SampledProfile.elevation`.
+        """
+        yv = [_checks.finite("y", v) for v in np.atleast_1d(y)]
+        y0, y1 = self._y[0], self._y[-1]
+        for v in yv:
+            if not y0 <= v <= y1:
+                raise ValueError(
+                    f"y must lie across the lane [{y0:g}, {y1:g}] m, got {v!r}"
+                )
+        x = np.asarray(x, dtype=float)
+        _checks.finite_array("x", x, ndim=x.ndim)
+        lo, hi = self._x[0], self._x[-1]
+        tol = 1e-9 * (hi - lo)
+        if x.size and (x.min() < lo - tol or x.max() > hi + tol):
+            raise ValueError(
+                f"x must lie in the profile range [{lo:g}, {hi:g}] m, got values in "
+                f"[{x.min():g}, {x.max():g}] m"
+            )
+        ya = np.array(yv, dtype=float)
+        j = np.clip(np.searchsorted(self._y, ya, side="right") - 1, 0, self._y.size - 2)
+        t = ((ya - self._y[j]) / (self._y[j + 1] - self._y[j]))[:, None]
+        z = (1.0 - t) * self._z[j] + t * self._z[j + 1]
+        out = np.empty((ya.size,) + x.shape)
+        for k in range(ya.size):
+            out[k] = np.interp(x, self._x, z[k])
+        return out
+
     def describe(self) -> dict:
         """JSON-serialisable description: grid and ``info``."""
         return {

@@ -46,7 +46,7 @@ from bdpd.difference import contact_bdpd as _contact_bdpd
 from bdpd.inversion import apparent_profile
 from bdpd.measurement import MeasuredPass, measure_pass
 from bdpd.modal import BridgeFE, ModalBridge, modal_bridge
-from bdpd.noise import add_channel_noise
+from bdpd.noise import channel_noise_of_finite
 from bdpd.registration import Registration, register
 from bdpd.road import Carpet, SmoothProfile, iso8608_carpet, iso8608_profile
 from bdpd.simulation import beam_damage
@@ -161,24 +161,36 @@ def resolve_changes(base: Mapping, changes: Mapping) -> dict:
     for path, value in changes.items():
         p = parameters.param(path)
         s[p.section][p.key] = parameters.check(p, value)
-
-    def touched(keys: tuple[str, ...]) -> bool:
-        return any(
-            path.startswith(k) if k.endswith(".") else path == k
-            for path in changes
-            for k in keys
-        )
-
-    if touched(SUPPORT_RULE_KEYS):
+    supports_, vehicle_, motion_ = _rules_touched(tuple(changes))
+    if supports_:
         _validate_supports(s)
-    if touched(VEHICLE_RULE_KEYS):
+    if vehicle_:
         _validate_vehicle(s)
-    if touched(MOTION_RULE_KEYS):
+    if motion_:
         _validate_motion(s)
     _validate_wheels(s)
     _validate_registration(s)
     _validate_initial_conditions(s)
     return s
+
+
+@functools.lru_cache(maxsize=64)
+def _rules_touched(paths: tuple[str, ...]) -> tuple[bool, bool, bool]:
+    """Whether the changed keys ``paths`` touch the support, vehicle and motion rules
+    (:func:`resolve_changes`; a study's rows all change the same keys: found once)."""
+
+    def touched(keys: tuple[str, ...]) -> bool:
+        return any(
+            path.startswith(k) if k.endswith(".") else path == k
+            for path in paths
+            for k in keys
+        )
+
+    return (
+        touched(SUPPORT_RULE_KEYS),
+        touched(VEHICLE_RULE_KEYS),
+        touched(MOTION_RULE_KEYS),
+    )
 
 
 def _validate_wheels(s: dict) -> None:
@@ -1021,13 +1033,25 @@ def vehicles(s: Mapping) -> tuple:
     a multi-axle vehicle, every axle's, body's or tyre's value of that name).
     """
     vehicle = true_vehicle(s)
+    inv = s["inversion"]
+    multipliers = tuple(inv[k] for k in SCALED_PROPERTIES)
     try:
-        model = scaled_vehicle(
-            vehicle, {k: s["inversion"][k] for k in SCALED_PROPERTIES}
+        return vehicle, _inversion_model(vehicle, multipliers)
+    except TypeError:  # an unhashable value (unresolved scenario): uncached
+        return vehicle, _inversion_model.__wrapped__(vehicle, multipliers)
+
+
+@functools.lru_cache(maxsize=1024)
+def _inversion_model(vehicle, multipliers: tuple):
+    """The inversion's model of :func:`vehicles`, cached by the (immutable) true
+    vehicle and the multipliers (rows that repeat a truck share it; an error is
+    raised again each time, lru_cache keeps no exceptions)."""
+    try:
+        return scaled_vehicle(
+            vehicle, dict(zip(SCALED_PROPERTIES, multipliers, strict=True))
         )
     except ValueError as err:
         raise ValueError(f"inversion: {err}") from None
-    return vehicle, model
 
 
 class JoinedProfile:
@@ -1457,7 +1481,9 @@ def run_pairs(
                 y = wheel_on_carpet(s, which, c)
                 path = cache.path(s, damaged=damaged, y=y)
                 road = (
-                    np.zeros(path.steps) if c is None else c.track(y).elevation(path.x)
+                    np.zeros(path.steps)
+                    if c is None
+                    else c.track_elevations([y], path.x)[0]  # = c.track(y).elevation
                 )
                 mine.append((len(passes), noise_seed, y))
                 passes.append((path, vehicle, road))
@@ -1530,7 +1556,7 @@ def _pair_result(
     ):
         if not finite:
             raise ArithmeticError("the forward pass is not finite")
-        acc = add_channel_noise(
+        acc = channel_noise_of_finite(  # the kernel found the pass finite
             batch.states[4:6, row],
             snr_db=s["measurement"]["snr_db"],
             seed=noise_seed,
