@@ -1158,13 +1158,22 @@ def inversion_initial_conditions(s: Mapping, which: str):
 def remove_pair_drift(s: Mapping, monitoring: MeasuredPass, baseline: MeasuredPass):
     """Monitoring AP with the drift of (monitoring - baseline AP) fitted on the
     approach (after :data:`DRIFT_SKIP_S`) removed (:func:`bdpd.drift.remove_drift`)."""
+    fm, fb = monitoring.forward, baseline.forward
+    return _drift_removed(fm.time, fm.x, monitoring.ap, fb.x, baseline.ap)
+
+
+def _drift_removed(
+    t: np.ndarray, x: np.ndarray, ap: np.ndarray, x_ref: np.ndarray, ap_ref: np.ndarray
+) -> np.ndarray:
+    """The AP ``ap`` of a pass at positions ``x`` [m] and times ``t`` [s] less the
+    drift of (ap - reference AP ``ap_ref`` at ``x_ref``, interpolated onto ``x``)
+    fitted on the approach after :data:`DRIFT_SKIP_S` (:func:`bdpd.drift.remove_drift`);
+    the one step of :func:`remove_pair_drift` and of the batched pairs."""
     from bdpd.drift import approach_mask, remove_drift
 
-    fm, fb = monitoring.forward, baseline.forward
-    t = fm.time
-    reference = np.interp(fm.x, fb.x, baseline.ap)
-    fit = approach_mask(t, fm.x, skip_s=DRIFT_SKIP_S, bridge_start=0.0)
-    corrected, _ = remove_drift(t, monitoring.ap, reference, fit=fit)
+    reference = np.interp(x, x_ref, ap_ref)
+    fit = approach_mask(t, x, skip_s=DRIFT_SKIP_S, bridge_start=0.0)
+    corrected, _ = remove_drift(t, ap, reference, fit=fit)
     return corrected
 
 
@@ -1409,8 +1418,8 @@ def contact_bdpd(
 
 def batchable(s: Mapping) -> bool:
     """Whether :func:`run_pairs` batches the passes of scenario ``s`` (the coupled
-    solver, without positioning errors, registration, lead-in roads or drift removal;
-    and a quarter car); other scenarios run :func:`pair_by_passes`."""
+    solver, without positioning errors, registration or lead-in roads; and a quarter
+    car; drift removal is batched); other scenarios run :func:`pair_by_passes`."""
     m = s["measurement"]
     return (
         s["solver"]["method"] == "coupled"
@@ -1418,7 +1427,6 @@ def batchable(s: Mapping) -> bool:
         and m["chainage_scale_sd"] == 0
         and m["registration"] == "none"
         and s["road"]["lead_in"] == 0
-        and s["inversion"]["drift_removal"] == "none"
     )
 
 
@@ -1485,7 +1493,7 @@ def run_pairs(
                     if c is None
                     else c.track_elevations([y], path.x)[0]  # = c.track(y).elevation
                 )
-                mine.append((len(passes), noise_seed, y))
+                mine.append((len(passes), noise_seed, y, path.time))
                 passes.append((path, vehicle, road))
             rows.append((i, s, model, mine))
         except errors as err:
@@ -1495,7 +1503,7 @@ def run_pairs(
     for i, s, model, mine in rows:
         try:
             results[i] = _pair_result(
-                s, model, [(forward[k], ns, y) for k, ns, y in mine], splines
+                s, model, [(forward[k], ns, y, tk) for k, ns, y, tk in mine], splines
             )
         except errors as err:
             results[i] = err
@@ -1546,12 +1554,15 @@ def _pair_result(
     The BDPD is :func:`bdpd.difference.bdpd` of the two APs (and of the bridge
     displacements for the truth), each interpolated onto the grid by the spline of
     :func:`bdpd.difference.on_grid`, here prepared once per batch
-    (:class:`bdpd.vbi.kernels.GridSpline`).
+    (:class:`bdpd.vbi.kernels.GridSpline`). With ``inversion.drift_removal:
+    approach`` the monitoring AP loses the drift fitted against the baseline AP
+    (:func:`_drift_removed`, as :func:`pair_by_passes`); ``two`` holds per pass
+    ``(forward, noise seed, y, time)``.
     """
     splines = {} if splines is None else splines
     grid = np.linspace(0.0, bridge_length(s), GRID_POINTS)
-    on_grid, lost = [], False
-    for which, ((batch, row, finite, lost_row), noise_seed, _) in zip(
+    on_grid, lost, baseline_ap = [], False, None
+    for which, ((batch, row, finite, lost_row), noise_seed, _, t) in zip(
         ("baseline", "monitoring"), two, strict=True
     ):
         if not finite:
@@ -1569,6 +1580,10 @@ def _pair_result(
             initial_conditions=inversion_initial_conditions(s, which),
             true_state=batch.initial_state(row),
         )
+        if which == "baseline":
+            baseline_ap = (batch.x, ap)
+        elif s["inversion"]["drift_removal"] == "approach":  # as pair_by_passes
+            ap = _drift_removed(t, batch.x, ap, *baseline_ap)
         spline = _grid_spline(splines, batch, grid)
         on_grid.append(spline(np.stack([ap, batch.bridge_displacement[row]])))
         lost = lost or lost_row

@@ -15,6 +15,7 @@ from bdpd.newmark import LTIIntegrator
 from bdpd.road import iso8608_profile
 from bdpd.scenario import (
     ModelCache,
+    batchable,
     pair_by_passes,
     resolve,
     resolve_changes,
@@ -128,6 +129,49 @@ def test_run_pairs_equals_the_per_pass_path(kind):
         one = run_pair(s, seed=i, carpet=carpet, cache=cache)
         assert np.array_equal(one.bdpd, batch[i].bdpd)
         assert one.outputs == batch[i].outputs
+
+
+def _drift_rows() -> list[dict]:
+    """Sobol-like rows with drift removal: inversion start errors make the drift."""
+    rng = np.random.default_rng(11)
+    rows = []
+    for _ in range(3):
+        rows.append(
+            {
+                "bridge": {"elements": 40, "modes": 20},
+                "road": {"approach": 40.0},
+                "damage": {"depth": float(rng.uniform(0, 0.5))},
+                "measurement": {"snr_db": float(rng.uniform(40, 80))},
+                "wander": {"monitoring": float(rng.normal(0, 0.25))},
+                "inversion": {
+                    "drift_removal": "approach",
+                    "tyre_stiffness": float(rng.normal(1, 0.1)),
+                    "baseline_velocity_error": float(rng.normal(0, 0.05)),
+                    "monitoring_displacement_error": float(rng.normal(0, 5e-3)),
+                    "monitoring_velocity_error": float(rng.normal(0, 0.05)),
+                },
+            }
+        )
+    return rows
+
+
+def test_run_pairs_removes_the_drift_as_the_per_pass_path():
+    rows = _drift_rows()
+    assert all(batchable(resolve(s)) for s in rows)
+    carpet = scenario_carpet(resolve(rows[0]), seed=3)
+    cache = ModelCache()
+    batch = run_pairs(rows, seeds=[0, 1, 2], carpet=carpet, cache=cache)
+    for i, s in enumerate(rows):
+        ref = pair_by_passes(resolve(s), seed=i, carpet=carpet, cache=cache)
+        peak = np.max(np.abs(ref.bdpd))
+        # the forward passes' round-off as in the pairs without drift removal [the
+        # drift step is the same function on the same arrays: <= 1.1e-10 measured]
+        assert np.max(np.abs(batch[i].bdpd - ref.bdpd)) <= 1e-9 * peak
+        assert batch[i].outputs.keys() == ref.outputs.keys()
+        # and the drift removal is done: without it the start errors' drift stays
+        s_off = {**s, "inversion": {**s["inversion"], "drift_removal": "none"}}
+        off = pair_by_passes(resolve(s_off), seed=i, carpet=carpet, cache=cache)
+        assert np.max(np.abs(off.bdpd - ref.bdpd)) > 1e-3 * peak
 
 
 def test_run_pairs_returns_row_errors_in_place():
