@@ -1470,8 +1470,9 @@ def run_pairs(
     if len(seeds) != len(scenarios):
         raise ValueError("run_pairs needs one seed per scenario")
     results: list = [None] * len(scenarios)
-    rows = []  # (index, scenario, inversion model, [(path, noise seed, y)] x 2)
-    passes = []  # (path, true vehicle, road elevation)
+    rows = []  # (index, scenario, inversion model, [(pass, noise seed, y, time)] x 2)
+    passes = []  # [path, true vehicle, road elevation]
+    tracks: dict = {}  # (carpet, positions) -> [(pass, y)]: roads formed at once
     for i, (scenario, seed) in enumerate(zip(scenarios, seeds, strict=True)):
         try:
             s = scenario if resolved else resolve(scenario)
@@ -1488,17 +1489,28 @@ def run_pairs(
             ):
                 y = wheel_on_carpet(s, which, c)
                 path = cache.path(s, damaged=damaged, y=y)
-                road = (
-                    np.zeros(path.steps)
-                    if c is None
-                    else c.track_elevations([y], path.x)[0]  # = c.track(y).elevation
-                )
                 mine.append((len(passes), noise_seed, y, path.time))
-                passes.append((path, vehicle, road))
+                if c is None:
+                    passes.append([path, vehicle, np.zeros(path.steps)])
+                else:
+                    key = (id(c), id(path.x))
+                    tracks.setdefault(key, (c, path.x, []))[2].append((len(passes), y))
+                    passes.append([path, vehicle, None])
             rows.append((i, s, model, mine))
         except errors as err:
             results[i] = err
-    forward = _forward_batches(passes)
+    failed = _road_tracks(passes, tracks, errors)
+    if failed:  # a row with a pass off its carpet gets the (first) pass's error
+        kept = []
+        for row in rows:
+            bad = [failed[k] for k, *_ in row[3] if k in failed]
+            if bad:
+                results[row[0]] = bad[0]
+            else:
+                kept.append(row)
+        rows = kept
+    live = sorted(k for row in rows for k, *_ in row[3])
+    forward = dict(zip(live, _forward_batches([passes[k] for k in live]), strict=True))
     splines: dict = {}  # (batch, span) -> GridSpline, shared by the batch's pairs
     for i, s, model, mine in rows:
         try:
@@ -1508,6 +1520,24 @@ def run_pairs(
         except errors as err:
             results[i] = err
     return results
+
+
+def _road_tracks(passes: list, tracks: dict, errors: tuple) -> dict:
+    """Fill in the road elevations of ``passes`` (their third entry), for each
+    carpet and wheel positions all tracks at once (:meth:`Carpet.track_elevations`,
+    equal to ``carpet.track(y).elevation(x)`` bit for bit); returns ``{pass: error}``
+    of the passes whose positions leave their carpet (an error of ``errors``; any
+    other propagates)."""
+    failed = {}
+    for c, x, members in tracks.values():
+        try:
+            z = c.track_elevations([y for _, y in members], x)
+        except errors as err:  # the same positions and carpet: the same error
+            failed.update((k, err) for k, _ in members)
+            continue
+        for (k, _), zk in zip(members, z, strict=True):
+            passes[k][2] = zk
+    return failed
 
 
 def _forward_batches(passes: list) -> list:
