@@ -183,6 +183,18 @@ def test_run_pairs_returns_row_errors_in_place():
         run_pairs(rows, seeds=[0, 1])
 
 
+def test_run_pairs_fails_a_row_off_its_carpet_as_the_per_pass_path():
+    short = {"bridge": {"elements": 40, "modes": 20}, "road": {"approach": 20.0}}
+    carpet = scenario_carpet(resolve(short), seed=3)  # 20 m of approach
+    rows = [short, {**short, "road": {"approach": 30.0}}]
+    out = run_pairs(rows, seeds=[0, 1], carpet=carpet, errors=(ValueError,))
+    assert not isinstance(out[0], BaseException)
+    with pytest.raises(ValueError) as ref:
+        pair_by_passes(resolve(rows[1]), seed=1, carpet=carpet)
+    assert isinstance(out[1], ValueError) and str(out[1]) == str(ref.value)
+    assert "profile range" in str(out[1])
+
+
 @pytest.mark.parametrize(
     "changes",
     [

@@ -427,6 +427,25 @@ def test_carpet_track_outside_lane():
         c.track("1.0")
 
 
+def test_carpet_track_elevations_equal_each_track_bit_for_bit():
+    c = road.iso8608_carpet(-20.0, 10.0, lane_width=3.6, n_tracks=7, seed=2)
+    ys = [0.0, 0.6, 1.234, 3.6, 2.9999]  # on grid tracks, between, at the edges
+    x = np.linspace(-19.5, 10.0, 777)
+    z = c.track_elevations(ys, x)
+    assert z.shape == (5, 777)
+    for y, zk in zip(ys, z, strict=True):
+        assert np.array_equal(zk, c.track(y).elevation(x))
+    for y in (-0.01, 3.61):  # the errors of track and elevation
+        with pytest.raises(ValueError, match=r"lane \[0, 3.6\]"):
+            c.track_elevations([1.0, y], x)
+    with pytest.raises(ValueError, match="y"):
+        c.track_elevations([float("nan")], x)
+    with pytest.raises(ValueError, match="profile range"):
+        c.track_elevations([1.0], np.array([-21.0, 0.0]))
+    with pytest.raises(ValueError, match="x"):
+        c.track_elevations([1.0], np.array([0.0, np.inf]))
+
+
 def test_carpet_constructor_checks():
     with pytest.raises(ValueError, match="shape"):
         road.Carpet([0.0, 1.0], [0.0, 1.0, 2.0], np.zeros((2, 2)))
