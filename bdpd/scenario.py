@@ -52,6 +52,7 @@ from bdpd.road import Carpet, SmoothProfile, iso8608_carpet, iso8608_profile
 from bdpd.simulation import beam_damage
 from bdpd.vbi import AxleCrossing, Crossing, axle_crossing, crossing, simulate_pass
 from bdpd.vbi.batch import (
+    BatchPasses,
     ModalPath,
     modal_path,
     simulate_batch,
@@ -1292,16 +1293,7 @@ def pair_by_passes(
     span = bridge_length(s)
     grid = np.linspace(0.0, span, GRID_POINTS)
     n0 = pair_seed.n_children_spawned - 3 - (chainage is not None)
-    # lead-in roads: children 4 and 5 of the pair seed (0-2: road and noise, 3: the
-    # positioning errors), so that every stream keeps its values whatever is drawn
-    lead_seeds = [
-        np.random.SeedSequence(
-            pair_seed.entropy,
-            spawn_key=(*pair_seed.spawn_key, n0 + k),
-            pool_size=pair_seed.pool_size,
-        )
-        for k in (4, 5)
-    ]
+    lead_seeds = _lead_in_seeds(pair_seed, n0)
     passes, positions, lost = [], [], False
     for which, damaged, noise_seed, lead_seed in (
         ("baseline", False, noise_b, lead_seeds[0]),
@@ -1416,17 +1408,72 @@ def contact_bdpd(
     )
 
 
+def _lead_in_seeds(pair_seed: np.random.SeedSequence, n0: int) -> list:
+    """Seeds of the two passes' lead-in roads: children 4 and 5 of the pair seed
+    (0-2: road and noise, 3: the positioning errors; ``n0`` its children before
+    those), so that every stream keeps its values whatever is drawn."""
+    return [
+        np.random.SeedSequence(
+            pair_seed.entropy,
+            spawn_key=(*pair_seed.spawn_key, n0 + k),
+            pool_size=pair_seed.pool_size,
+        )
+        for k in (4, 5)
+    ]
+
+
+def _lead_in_pass(s: Mapping, *, damaged: bool, y: float, carpet, cache, seed):
+    """(path, road elevation, first recorded sample) of a pass with a lead-in
+    (:func:`lead_in_forward`'s pass for the batched kernel): the wheel path of the
+    scenario with ``road.approach + road.lead_in`` of approach, the pass's lead-in
+    road joined to its track at the record start, and the index of the sample at
+    ``-road.approach`` (the record starts there)."""
+    a, lead = s["road"]["approach"], s["road"]["lead_in"]
+    longer = {k: dict(v) for k, v in s.items()}
+    longer["road"]["approach"] = a + lead
+    path = cache.path(longer, damaged=damaged, y=y)
+    track = SmoothProfile() if carpet is None else carpet.track(y)
+    lead_road = lead_in_road(s, seed=seed)
+    road = track if lead_road is None else JoinedProfile(lead_road, track, x_join=-a)
+    step = s["vehicle"]["speed"] * s["measurement"]["dt"]
+    i0 = int(np.searchsorted(path.x, -a - 1e-6 * step))
+    return path, road.elevation(path.x), i0
+
+
+def _recorded(forward: tuple, i0: int, cuts: dict) -> tuple:
+    """A batched pass ``(batch, row, finite, contact_lost)`` from sample ``i0`` on
+    (the record of a lead-in pass): the batch's samples from ``i0`` (views, one
+    object per batch and ``i0``) and the contact flag of those samples."""
+    batch, row, finite, _ = forward
+    key = (id(batch), i0)
+    if key not in cuts:
+        cuts[key] = (
+            batch,  # holds the batch: its id stays
+            BatchPasses(
+                x=batch.x[i0:],
+                road=batch.road[:, i0:],
+                states=batch.states[:, :, i0:],
+                weight=batch.weight,
+                tyre_stiffness=batch.tyre_stiffness,
+                finite=batch.finite,
+                contact_lost=batch.contact_lost,
+            ),
+        )
+    cut = cuts[key][1]
+    return cut, row, finite, bool(np.any(cut.contact_force(row) > 0.0))
+
+
 def batchable(s: Mapping) -> bool:
     """Whether :func:`run_pairs` batches the passes of scenario ``s`` (the coupled
-    solver, without positioning errors, registration or lead-in roads; and a quarter
-    car; drift removal is batched); other scenarios run :func:`pair_by_passes`."""
+    solver, without positioning errors or registration; and a quarter car; drift
+    removal and lead-in roads are batched); other scenarios run
+    :func:`pair_by_passes`."""
     m = s["measurement"]
     return (
         s["solver"]["method"] == "coupled"
         and m["chainage_error_sd"] == 0
         and m["chainage_scale_sd"] == 0
         and m["registration"] == "none"
-        and s["road"]["lead_in"] == 0
     )
 
 
@@ -1480,16 +1527,25 @@ def run_pairs(
             if not (batchable(s) and type(vehicle) is QuarterCar):
                 results[i] = pair_by_passes(s, seed=seed, carpet=carpet, cache=cache)
                 continue
-            road_seed, noise_b, noise_m = _pair_seed(seed).spawn(3)
+            pair_seed = _pair_seed(seed)
+            road_seed, noise_b, noise_m = pair_seed.spawn(3)
+            lead_seeds = _lead_in_seeds(pair_seed, pair_seed.n_children_spawned - 3)
             c = scenario_carpet(s, seed=road_seed) if carpet is None else carpet
             mine = []
-            for which, damaged, noise_seed in (
-                ("baseline", False, noise_b),
-                ("monitoring", True, noise_m),
+            for which, damaged, noise_seed, lead_seed in (
+                ("baseline", False, noise_b, lead_seeds[0]),
+                ("monitoring", True, noise_m, lead_seeds[1]),
             ):
                 y = wheel_on_carpet(s, which, c)
+                if s["road"]["lead_in"] > 0:
+                    path, road, i0 = _lead_in_pass(
+                        s, damaged=damaged, y=y, carpet=c, cache=cache, seed=lead_seed
+                    )
+                    mine.append((len(passes), noise_seed, y, path.time[i0:], i0))
+                    passes.append([path, vehicle, road])
+                    continue
                 path = cache.path(s, damaged=damaged, y=y)
-                mine.append((len(passes), noise_seed, y, path.time))
+                mine.append((len(passes), noise_seed, y, path.time, 0))
                 if c is None:
                     passes.append([path, vehicle, np.zeros(path.steps)])
                 else:
@@ -1512,11 +1568,14 @@ def run_pairs(
     live = sorted(k for row in rows for k, *_ in row[3])
     forward = dict(zip(live, _forward_batches([passes[k] for k in live]), strict=True))
     splines: dict = {}  # (batch, span) -> GridSpline, shared by the batch's pairs
+    cuts: dict = {}  # (batch, first sample) -> the record of lead-in passes
     for i, s, model, mine in rows:
         try:
-            results[i] = _pair_result(
-                s, model, [(forward[k], ns, y, tk) for k, ns, y, tk in mine], splines
-            )
+            two = [
+                (forward[k] if i0 == 0 else _recorded(forward[k], i0, cuts), ns, y, tk)
+                for k, ns, y, tk, i0 in mine
+            ]
+            results[i] = _pair_result(s, model, two, splines)
         except errors as err:
             results[i] = err
     return results

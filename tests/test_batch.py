@@ -183,6 +183,31 @@ def test_run_pairs_returns_row_errors_in_place():
         run_pairs(rows, seeds=[0, 1])
 
 
+@pytest.mark.parametrize("drift", ["none", "approach"])
+def test_run_pairs_runs_lead_in_passes_as_the_per_pass_path(drift):
+    rows = _drift_rows()
+    for s in rows:
+        s["road"]["lead_in"] = 15.0
+        s["inversion"]["drift_removal"] = drift
+    assert all(batchable(resolve(s)) for s in rows)
+    carpet = scenario_carpet(resolve(rows[0]), seed=3)
+    cache = ModelCache()
+    batch = run_pairs(rows, seeds=[0, 1, 2], carpet=carpet, cache=cache)
+    for i, s in enumerate(rows):
+        ref = pair_by_passes(resolve(s), seed=i, carpet=carpet, cache=cache)
+        peak = np.max(np.abs(ref.bdpd))
+        # [<= 1.4e-10 of the peak measured, as the pairs without lead-in]
+        assert np.max(np.abs(batch[i].bdpd - ref.bdpd)) <= 1e-9 * peak
+        assert np.max(np.abs(batch[i].bdpd_true - ref.bdpd_true)) <= 1e-12 * max(
+            np.max(np.abs(ref.bdpd_true)), 1e-3
+        )
+        assert batch[i].contact_lost == ref.contact_lost
+        # the lead-in is driven: without it the pass enters the record otherwise
+        s_off = {**s, "road": {**s["road"], "lead_in": 0.0}}
+        off = run_pairs([s_off], seeds=[i], carpet=carpet, cache=cache)[0]
+        assert np.max(np.abs(off.bdpd - ref.bdpd)) > 1e-6 * peak
+
+
 def test_run_pairs_fails_a_row_off_its_carpet_as_the_per_pass_path():
     short = {"bridge": {"elements": 40, "modes": 20}, "road": {"approach": 20.0}}
     carpet = scenario_carpet(resolve(short), seed=3)  # 20 m of approach
