@@ -423,10 +423,11 @@ def _validate_vehicle(s: dict) -> None:
 
 
 @functools.lru_cache(maxsize=32)
-def _built_vehicle(model: str, file: str | None, stamp: tuple, props: str, qc: str):
-    """The true vehicle (cached: a study builds the same one for every row)."""
+def _built_vehicle(model: str, file: str | None, stamp: tuple, props: str, qc: tuple):
+    """The true vehicle (cached: a study builds the same one for every row); ``qc``
+    the quarter car's values of :data:`PROPERTY_NAMES`."""
     if model == "quarter_car" and file is None:
-        return QuarterCar(**json.loads(qc))
+        return QuarterCar(**dict(zip(PROPERTY_NAMES, qc, strict=True)))
     if file is not None:
         try:
             vehicle = load_vehicle(file)
@@ -470,7 +471,7 @@ def true_vehicle(s: Mapping):
         file,
         stamp,
         json.dumps(v["properties"], sort_keys=True) if v["properties"] else "",
-        json.dumps({k: v[k] for k in PROPERTY_NAMES}, sort_keys=True),
+        tuple(v[k] for k in PROPERTY_NAMES),
     )
 
 
