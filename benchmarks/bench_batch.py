@@ -1,14 +1,17 @@
 """Benchmark: pairs per second inside an evaluation job, batched (issue 12).
 
 Evaluates rows of the shipped config's studies exactly as an evaluation job does
-(:func:`bdpd.study.evaluate_rows` on the study's design table, one core), after the
-job's set-up (first block, which builds the healthy crossing), and reports per study
-the wall rate and the CPU rate (``time.process_time``, less sensitive to other jobs
+(the evaluator of :func:`bdpd.study.evaluate_rows`, block by block, on the study's
+design table, one core), after the job's set-up (the evaluator and its first block,
+which builds the healthy crossing and the crack's family; its CPU time is reported
+apart), and reports per study the wall rate and the CPU rate (``time.process_time``, less sensitive to other jobs
 on a shared machine) with the load average during the run:
 
 * ``sobol_main``: beam with wander, 60 dB-class noise, truck errors and a new crack
   depth per Saltelli base sample (every pass on its own track);
 * ``sobol_main_fixed_depth``: the same rows at one crack depth (the pass cost alone);
+* ``sobol_main_drift``: the ``sobol_main`` rows with ``inversion.drift_removal:
+  approach`` (batched since the drift step runs in ``run_pairs``);
 * ``paper_wander``: the 10 m plate (20 x 10 elements, 20 modes), each pass at its own
   transverse position.
 
@@ -37,7 +40,8 @@ import numpy as np
 import yaml
 
 from bdpd.scenario import ModelCache, resolve
-from bdpd.study import design_table, evaluate_rows
+from bdpd.study import design_table
+from bdpd.study.evaluate import BLOCK, pair_columns, pair_evaluator, run_rows
 from bdpd.study.parse import as_study, study_scenario
 from bdpd.vbi.batch import simulate_batch
 from bdpd.vehicle import QuarterCar
@@ -46,21 +50,30 @@ REPO = Path(__file__).resolve().parents[1]
 
 
 def _rate(name, study, defaults, design, rows, seed):
-    start = 0
-    warm = range(start, min(design.sizes["sample"], 8))
-    evaluate_rows(name, study, defaults, design, warm, seed=seed, log=lambda m: None)
-    n = min(rows, design.sizes["sample"])
+    """Rows per second of an evaluation job's evaluator after its set-up: the
+    evaluator (carpet, model cache) is made once, its first block of rows (the
+    healthy crossing, the crack's family) is run untimed, then the next ``rows`` rows
+    are timed (and, separately, the set-up; a design of fewer than ``BLOCK + rows``
+    rows gets a shorter first block)."""
+    spec = as_study(study, name=name)
+    c0 = time.process_time()
+    evaluate = pair_evaluator(name, spec, defaults, design, seed=seed)
+    size = design.sizes["sample"]
+    first = max(1, min(BLOCK, size - rows))  # a small design: a shorter first block
+    evaluate.many(list(range(first)))
+    setup = time.process_time() - c0
+    n = min(rows, size - first)
+    columns = pair_columns(spec.outputs)
     load0 = os.getloadavg()[0]
     t0, c0 = time.perf_counter(), time.process_time()
-    evaluate_rows(
-        name, study, defaults, design, range(n), seed=seed, log=lambda m: None
-    )
+    run_rows(range(first, first + n), evaluate, columns, title=name, log=lambda m: None)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     return {
         "rows": n,
         "pairs_per_s_wall": round(n / wall, 1),
         "pairs_per_s_cpu": round(n / cpu, 1),
         "ms_per_pair_cpu": round(1e3 * cpu / n, 2),
+        "setup_and_first_block_s_cpu": round(setup, 3),
         "load_average": round(0.5 * (load0 + os.getloadavg()[0]), 1),
     }
 
@@ -121,6 +134,7 @@ def main() -> None:
     for name, study, rows in (
         ("sobol_main", sobol, args.rows),
         ("sobol_main_fixed_depth", fixed, args.rows),
+        ("sobol_main_drift", studies["sobol_main_drift"], args.rows),
         ("paper_wander", studies["paper_wander"], min(args.rows, 50)),
     ):
         design = design_table(name, study, seed=seed)
