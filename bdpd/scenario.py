@@ -1530,7 +1530,11 @@ def run_pairs(
                 continue
             pair_seed = _pair_seed(seed)
             road_seed, noise_b, noise_m = pair_seed.spawn(3)
-            lead_seeds = _lead_in_seeds(pair_seed, pair_seed.n_children_spawned - 3)
+            lead_seeds = (  # made only when drawn: a SeedSequence costs ~20 us
+                _lead_in_seeds(pair_seed, pair_seed.n_children_spawned - 3)
+                if s["road"]["lead_in"] > 0
+                else (None, None)
+            )
             c = scenario_carpet(s, seed=road_seed) if carpet is None else carpet
             mine = []
             for which, damaged, noise_seed, lead_seed in (
