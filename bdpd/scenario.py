@@ -46,12 +46,13 @@ from bdpd.difference import contact_bdpd as _contact_bdpd
 from bdpd.inversion import apparent_profile
 from bdpd.measurement import MeasuredPass, measure_pass
 from bdpd.modal import BridgeFE, ModalBridge, modal_bridge
-from bdpd.noise import add_channel_noise
+from bdpd.noise import channel_noise_of_finite
 from bdpd.registration import Registration, register
 from bdpd.road import Carpet, SmoothProfile, iso8608_carpet, iso8608_profile
 from bdpd.simulation import beam_damage
 from bdpd.vbi import AxleCrossing, Crossing, axle_crossing, crossing, simulate_pass
 from bdpd.vbi.batch import (
+    BatchPasses,
     ModalPath,
     modal_path,
     simulate_batch,
@@ -161,24 +162,36 @@ def resolve_changes(base: Mapping, changes: Mapping) -> dict:
     for path, value in changes.items():
         p = parameters.param(path)
         s[p.section][p.key] = parameters.check(p, value)
-
-    def touched(keys: tuple[str, ...]) -> bool:
-        return any(
-            path.startswith(k) if k.endswith(".") else path == k
-            for path in changes
-            for k in keys
-        )
-
-    if touched(SUPPORT_RULE_KEYS):
+    supports_, vehicle_, motion_ = _rules_touched(tuple(changes))
+    if supports_:
         _validate_supports(s)
-    if touched(VEHICLE_RULE_KEYS):
+    if vehicle_:
         _validate_vehicle(s)
-    if touched(MOTION_RULE_KEYS):
+    if motion_:
         _validate_motion(s)
     _validate_wheels(s)
     _validate_registration(s)
     _validate_initial_conditions(s)
     return s
+
+
+@functools.lru_cache(maxsize=64)
+def _rules_touched(paths: tuple[str, ...]) -> tuple[bool, bool, bool]:
+    """Whether the changed keys ``paths`` touch the support, vehicle and motion rules
+    (:func:`resolve_changes`; a study's rows all change the same keys: found once)."""
+
+    def touched(keys: tuple[str, ...]) -> bool:
+        return any(
+            path.startswith(k) if k.endswith(".") else path == k
+            for path in paths
+            for k in keys
+        )
+
+    return (
+        touched(SUPPORT_RULE_KEYS),
+        touched(VEHICLE_RULE_KEYS),
+        touched(MOTION_RULE_KEYS),
+    )
 
 
 def _validate_wheels(s: dict) -> None:
@@ -410,10 +423,11 @@ def _validate_vehicle(s: dict) -> None:
 
 
 @functools.lru_cache(maxsize=32)
-def _built_vehicle(model: str, file: str | None, stamp: tuple, props: str, qc: str):
-    """The true vehicle (cached: a study builds the same one for every row)."""
+def _built_vehicle(model: str, file: str | None, stamp: tuple, props: str, qc: tuple):
+    """The true vehicle (cached: a study builds the same one for every row); ``qc``
+    the quarter car's values of :data:`PROPERTY_NAMES`."""
     if model == "quarter_car" and file is None:
-        return QuarterCar(**json.loads(qc))
+        return QuarterCar(**dict(zip(PROPERTY_NAMES, qc, strict=True)))
     if file is not None:
         try:
             vehicle = load_vehicle(file)
@@ -457,7 +471,7 @@ def true_vehicle(s: Mapping):
         file,
         stamp,
         json.dumps(v["properties"], sort_keys=True) if v["properties"] else "",
-        json.dumps({k: v[k] for k in PROPERTY_NAMES}, sort_keys=True),
+        tuple(v[k] for k in PROPERTY_NAMES),
     )
 
 
@@ -1021,13 +1035,25 @@ def vehicles(s: Mapping) -> tuple:
     a multi-axle vehicle, every axle's, body's or tyre's value of that name).
     """
     vehicle = true_vehicle(s)
+    inv = s["inversion"]
+    multipliers = tuple(inv[k] for k in SCALED_PROPERTIES)
     try:
-        model = scaled_vehicle(
-            vehicle, {k: s["inversion"][k] for k in SCALED_PROPERTIES}
+        return vehicle, _inversion_model(vehicle, multipliers)
+    except TypeError:  # an unhashable value (unresolved scenario): uncached
+        return vehicle, _inversion_model.__wrapped__(vehicle, multipliers)
+
+
+@functools.lru_cache(maxsize=1024)
+def _inversion_model(vehicle, multipliers: tuple):
+    """The inversion's model of :func:`vehicles`, cached by the (immutable) true
+    vehicle and the multipliers (rows that repeat a truck share it; an error is
+    raised again each time, lru_cache keeps no exceptions)."""
+    try:
+        return scaled_vehicle(
+            vehicle, dict(zip(SCALED_PROPERTIES, multipliers, strict=True))
         )
     except ValueError as err:
         raise ValueError(f"inversion: {err}") from None
-    return vehicle, model
 
 
 class JoinedProfile:
@@ -1134,13 +1160,22 @@ def inversion_initial_conditions(s: Mapping, which: str):
 def remove_pair_drift(s: Mapping, monitoring: MeasuredPass, baseline: MeasuredPass):
     """Monitoring AP with the drift of (monitoring - baseline AP) fitted on the
     approach (after :data:`DRIFT_SKIP_S`) removed (:func:`bdpd.drift.remove_drift`)."""
+    fm, fb = monitoring.forward, baseline.forward
+    return _drift_removed(fm.time, fm.x, monitoring.ap, fb.x, baseline.ap)
+
+
+def _drift_removed(
+    t: np.ndarray, x: np.ndarray, ap: np.ndarray, x_ref: np.ndarray, ap_ref: np.ndarray
+) -> np.ndarray:
+    """The AP ``ap`` of a pass at positions ``x`` [m] and times ``t`` [s] less the
+    drift of (ap - reference AP ``ap_ref`` at ``x_ref``, interpolated onto ``x``)
+    fitted on the approach after :data:`DRIFT_SKIP_S` (:func:`bdpd.drift.remove_drift`);
+    the one step of :func:`remove_pair_drift` and of the batched pairs."""
     from bdpd.drift import approach_mask, remove_drift
 
-    fm, fb = monitoring.forward, baseline.forward
-    t = fm.time
-    reference = np.interp(fm.x, fb.x, baseline.ap)
-    fit = approach_mask(t, fm.x, skip_s=DRIFT_SKIP_S, bridge_start=0.0)
-    corrected, _ = remove_drift(t, monitoring.ap, reference, fit=fit)
+    reference = np.interp(x, x_ref, ap_ref)
+    fit = approach_mask(t, x, skip_s=DRIFT_SKIP_S, bridge_start=0.0)
+    corrected, _ = remove_drift(t, ap, reference, fit=fit)
     return corrected
 
 
@@ -1259,16 +1294,7 @@ def pair_by_passes(
     span = bridge_length(s)
     grid = np.linspace(0.0, span, GRID_POINTS)
     n0 = pair_seed.n_children_spawned - 3 - (chainage is not None)
-    # lead-in roads: children 4 and 5 of the pair seed (0-2: road and noise, 3: the
-    # positioning errors), so that every stream keeps its values whatever is drawn
-    lead_seeds = [
-        np.random.SeedSequence(
-            pair_seed.entropy,
-            spawn_key=(*pair_seed.spawn_key, n0 + k),
-            pool_size=pair_seed.pool_size,
-        )
-        for k in (4, 5)
-    ]
+    lead_seeds = _lead_in_seeds(pair_seed, n0)
     passes, positions, lost = [], [], False
     for which, damaged, noise_seed, lead_seed in (
         ("baseline", False, noise_b, lead_seeds[0]),
@@ -1383,18 +1409,72 @@ def contact_bdpd(
     )
 
 
+def _lead_in_seeds(pair_seed: np.random.SeedSequence, n0: int) -> list:
+    """Seeds of the two passes' lead-in roads: children 4 and 5 of the pair seed
+    (0-2: road and noise, 3: the positioning errors; ``n0`` its children before
+    those), so that every stream keeps its values whatever is drawn."""
+    return [
+        np.random.SeedSequence(
+            pair_seed.entropy,
+            spawn_key=(*pair_seed.spawn_key, n0 + k),
+            pool_size=pair_seed.pool_size,
+        )
+        for k in (4, 5)
+    ]
+
+
+def _lead_in_pass(s: Mapping, *, damaged: bool, y: float, carpet, cache, seed):
+    """(path, road elevation, first recorded sample) of a pass with a lead-in
+    (:func:`lead_in_forward`'s pass for the batched kernel): the wheel path of the
+    scenario with ``road.approach + road.lead_in`` of approach, the pass's lead-in
+    road joined to its track at the record start, and the index of the sample at
+    ``-road.approach`` (the record starts there)."""
+    a, lead = s["road"]["approach"], s["road"]["lead_in"]
+    longer = {k: dict(v) for k, v in s.items()}
+    longer["road"]["approach"] = a + lead
+    path = cache.path(longer, damaged=damaged, y=y)
+    track = SmoothProfile() if carpet is None else carpet.track(y)
+    lead_road = lead_in_road(s, seed=seed)
+    road = track if lead_road is None else JoinedProfile(lead_road, track, x_join=-a)
+    step = s["vehicle"]["speed"] * s["measurement"]["dt"]
+    i0 = int(np.searchsorted(path.x, -a - 1e-6 * step))
+    return path, road.elevation(path.x), i0
+
+
+def _recorded(forward: tuple, i0: int, cuts: dict) -> tuple:
+    """A batched pass ``(batch, row, finite, contact_lost)`` from sample ``i0`` on
+    (the record of a lead-in pass): the batch's samples from ``i0`` (views, one
+    object per batch and ``i0``) and the contact flag of those samples."""
+    batch, row, finite, _ = forward
+    key = (id(batch), i0)
+    if key not in cuts:
+        cuts[key] = (
+            batch,  # holds the batch: its id stays
+            BatchPasses(
+                x=batch.x[i0:],
+                road=batch.road[:, i0:],
+                states=batch.states[:, :, i0:],
+                weight=batch.weight,
+                tyre_stiffness=batch.tyre_stiffness,
+                finite=batch.finite,
+                contact_lost=batch.contact_lost,
+            ),
+        )
+    cut = cuts[key][1]
+    return cut, row, finite, bool(np.any(cut.contact_force(row) > 0.0))
+
+
 def batchable(s: Mapping) -> bool:
     """Whether :func:`run_pairs` batches the passes of scenario ``s`` (the coupled
-    solver, without positioning errors, registration, lead-in roads or drift removal;
-    and a quarter car); other scenarios run :func:`pair_by_passes`."""
+    solver, without positioning errors or registration; and a quarter car; drift
+    removal and lead-in roads are batched); other scenarios run
+    :func:`pair_by_passes`."""
     m = s["measurement"]
     return (
         s["solver"]["method"] == "coupled"
         and m["chainage_error_sd"] == 0
         and m["chainage_scale_sd"] == 0
         and m["registration"] == "none"
-        and s["road"]["lead_in"] == 0
-        and s["inversion"]["drift_removal"] == "none"
     )
 
 
@@ -1438,8 +1518,9 @@ def run_pairs(
     if len(seeds) != len(scenarios):
         raise ValueError("run_pairs needs one seed per scenario")
     results: list = [None] * len(scenarios)
-    rows = []  # (index, scenario, inversion model, [(path, noise seed, y)] x 2)
-    passes = []  # (path, true vehicle, road elevation)
+    rows = []  # (index, scenario, inversion model, [(pass, noise seed, y, time)] x 2)
+    passes = []  # [path, true vehicle, road elevation]
+    tracks: dict = {}  # (carpet, positions) -> [(pass, y)]: roads formed at once
     for i, (scenario, seed) in enumerate(zip(scenarios, seeds, strict=True)):
         try:
             s = scenario if resolved else resolve(scenario)
@@ -1447,33 +1528,80 @@ def run_pairs(
             if not (batchable(s) and type(vehicle) is QuarterCar):
                 results[i] = pair_by_passes(s, seed=seed, carpet=carpet, cache=cache)
                 continue
-            road_seed, noise_b, noise_m = _pair_seed(seed).spawn(3)
+            pair_seed = _pair_seed(seed)
+            road_seed, noise_b, noise_m = pair_seed.spawn(3)
+            lead_seeds = (  # made only when drawn: a SeedSequence costs ~20 us
+                _lead_in_seeds(pair_seed, pair_seed.n_children_spawned - 3)
+                if s["road"]["lead_in"] > 0
+                else (None, None)
+            )
             c = scenario_carpet(s, seed=road_seed) if carpet is None else carpet
             mine = []
-            for which, damaged, noise_seed in (
-                ("baseline", False, noise_b),
-                ("monitoring", True, noise_m),
+            for which, damaged, noise_seed, lead_seed in (
+                ("baseline", False, noise_b, lead_seeds[0]),
+                ("monitoring", True, noise_m, lead_seeds[1]),
             ):
                 y = wheel_on_carpet(s, which, c)
+                if s["road"]["lead_in"] > 0:
+                    path, road, i0 = _lead_in_pass(
+                        s, damaged=damaged, y=y, carpet=c, cache=cache, seed=lead_seed
+                    )
+                    mine.append((len(passes), noise_seed, y, path.time[i0:], i0))
+                    passes.append([path, vehicle, road])
+                    continue
                 path = cache.path(s, damaged=damaged, y=y)
-                road = (
-                    np.zeros(path.steps) if c is None else c.track(y).elevation(path.x)
-                )
-                mine.append((len(passes), noise_seed, y))
-                passes.append((path, vehicle, road))
+                mine.append((len(passes), noise_seed, y, path.time, 0))
+                if c is None:
+                    passes.append([path, vehicle, np.zeros(path.steps)])
+                else:
+                    key = (id(c), id(path.x))
+                    tracks.setdefault(key, (c, path.x, []))[2].append((len(passes), y))
+                    passes.append([path, vehicle, None])
             rows.append((i, s, model, mine))
         except errors as err:
             results[i] = err
-    forward = _forward_batches(passes)
+    failed = _road_tracks(passes, tracks, errors)
+    if failed:  # a row with a pass off its carpet gets the (first) pass's error
+        kept = []
+        for row in rows:
+            bad = [failed[k] for k, *_ in row[3] if k in failed]
+            if bad:
+                results[row[0]] = bad[0]
+            else:
+                kept.append(row)
+        rows = kept
+    live = sorted(k for row in rows for k, *_ in row[3])
+    forward = dict(zip(live, _forward_batches([passes[k] for k in live]), strict=True))
     splines: dict = {}  # (batch, span) -> GridSpline, shared by the batch's pairs
+    cuts: dict = {}  # (batch, first sample) -> the record of lead-in passes
     for i, s, model, mine in rows:
         try:
-            results[i] = _pair_result(
-                s, model, [(forward[k], ns, y) for k, ns, y in mine], splines
-            )
+            two = [
+                (forward[k] if i0 == 0 else _recorded(forward[k], i0, cuts), ns, y, tk)
+                for k, ns, y, tk, i0 in mine
+            ]
+            results[i] = _pair_result(s, model, two, splines)
         except errors as err:
             results[i] = err
     return results
+
+
+def _road_tracks(passes: list, tracks: dict, errors: tuple) -> dict:
+    """Fill in the road elevations of ``passes`` (their third entry), for each
+    carpet and wheel positions all tracks at once (:meth:`Carpet.track_elevations`,
+    equal to ``carpet.track(y).elevation(x)`` bit for bit); returns ``{pass: error}``
+    of the passes whose positions leave their carpet (an error of ``errors``; any
+    other propagates)."""
+    failed = {}
+    for c, x, members in tracks.values():
+        try:
+            z = c.track_elevations([y for _, y in members], x)
+        except errors as err:  # the same positions and carpet: the same error
+            failed.update((k, err) for k, _ in members)
+            continue
+        for (k, _), zk in zip(members, z, strict=True):
+            passes[k][2] = zk
+    return failed
 
 
 def _forward_batches(passes: list) -> list:
@@ -1520,17 +1648,20 @@ def _pair_result(
     The BDPD is :func:`bdpd.difference.bdpd` of the two APs (and of the bridge
     displacements for the truth), each interpolated onto the grid by the spline of
     :func:`bdpd.difference.on_grid`, here prepared once per batch
-    (:class:`bdpd.vbi.kernels.GridSpline`).
+    (:class:`bdpd.vbi.kernels.GridSpline`). With ``inversion.drift_removal:
+    approach`` the monitoring AP loses the drift fitted against the baseline AP
+    (:func:`_drift_removed`, as :func:`pair_by_passes`); ``two`` holds per pass
+    ``(forward, noise seed, y, time)``.
     """
     splines = {} if splines is None else splines
     grid = np.linspace(0.0, bridge_length(s), GRID_POINTS)
-    on_grid, lost = [], False
-    for which, ((batch, row, finite, lost_row), noise_seed, _) in zip(
+    on_grid, lost, baseline_ap = [], False, None
+    for which, ((batch, row, finite, lost_row), noise_seed, _, t) in zip(
         ("baseline", "monitoring"), two, strict=True
     ):
         if not finite:
             raise ArithmeticError("the forward pass is not finite")
-        acc = add_channel_noise(
+        acc = channel_noise_of_finite(  # the kernel found the pass finite
             batch.states[4:6, row],
             snr_db=s["measurement"]["snr_db"],
             seed=noise_seed,
@@ -1543,6 +1674,10 @@ def _pair_result(
             initial_conditions=inversion_initial_conditions(s, which),
             true_state=batch.initial_state(row),
         )
+        if which == "baseline":
+            baseline_ap = (batch.x, ap)
+        elif s["inversion"]["drift_removal"] == "approach":  # as pair_by_passes
+            ap = _drift_removed(t, batch.x, ap, *baseline_ap)
         spline = _grid_spline(splines, batch, grid)
         on_grid.append(spline(np.stack([ap, batch.bridge_displacement[row]])))
         lost = lost or lost_row

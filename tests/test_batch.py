@@ -15,6 +15,7 @@ from bdpd.newmark import LTIIntegrator
 from bdpd.road import iso8608_profile
 from bdpd.scenario import (
     ModelCache,
+    batchable,
     pair_by_passes,
     resolve,
     resolve_changes,
@@ -130,6 +131,49 @@ def test_run_pairs_equals_the_per_pass_path(kind):
         assert one.outputs == batch[i].outputs
 
 
+def _drift_rows() -> list[dict]:
+    """Sobol-like rows with drift removal: inversion start errors make the drift."""
+    rng = np.random.default_rng(11)
+    rows = []
+    for _ in range(3):
+        rows.append(
+            {
+                "bridge": {"elements": 40, "modes": 20},
+                "road": {"approach": 40.0},
+                "damage": {"depth": float(rng.uniform(0, 0.5))},
+                "measurement": {"snr_db": float(rng.uniform(40, 80))},
+                "wander": {"monitoring": float(rng.normal(0, 0.25))},
+                "inversion": {
+                    "drift_removal": "approach",
+                    "tyre_stiffness": float(rng.normal(1, 0.1)),
+                    "baseline_velocity_error": float(rng.normal(0, 0.05)),
+                    "monitoring_displacement_error": float(rng.normal(0, 5e-3)),
+                    "monitoring_velocity_error": float(rng.normal(0, 0.05)),
+                },
+            }
+        )
+    return rows
+
+
+def test_run_pairs_removes_the_drift_as_the_per_pass_path():
+    rows = _drift_rows()
+    assert all(batchable(resolve(s)) for s in rows)
+    carpet = scenario_carpet(resolve(rows[0]), seed=3)
+    cache = ModelCache()
+    batch = run_pairs(rows, seeds=[0, 1, 2], carpet=carpet, cache=cache)
+    for i, s in enumerate(rows):
+        ref = pair_by_passes(resolve(s), seed=i, carpet=carpet, cache=cache)
+        peak = np.max(np.abs(ref.bdpd))
+        # the forward passes' round-off as in the pairs without drift removal [the
+        # drift step is the same function on the same arrays: <= 1.1e-10 measured]
+        assert np.max(np.abs(batch[i].bdpd - ref.bdpd)) <= 1e-9 * peak
+        assert batch[i].outputs.keys() == ref.outputs.keys()
+        # and the drift removal is done: without it the start errors' drift stays
+        s_off = {**s, "inversion": {**s["inversion"], "drift_removal": "none"}}
+        off = pair_by_passes(resolve(s_off), seed=i, carpet=carpet, cache=cache)
+        assert np.max(np.abs(off.bdpd - ref.bdpd)) > 1e-3 * peak
+
+
 def test_run_pairs_returns_row_errors_in_place():
     rows = [{"road": {"approach": 20.0}}, {"wander": {"baseline": 9.0}}]
     out = run_pairs(rows, seeds=[0, 1], errors=(ValueError,))
@@ -137,6 +181,43 @@ def test_run_pairs_returns_row_errors_in_place():
     assert isinstance(out[1], ValueError) and "wander.baseline" in str(out[1])
     with pytest.raises(ValueError, match="wander.baseline"):
         run_pairs(rows, seeds=[0, 1])
+
+
+@pytest.mark.parametrize("drift", ["none", "approach"])
+def test_run_pairs_runs_lead_in_passes_as_the_per_pass_path(drift):
+    rows = _drift_rows()
+    for s in rows:
+        s["road"]["lead_in"] = 15.0
+        s["inversion"]["drift_removal"] = drift
+    assert all(batchable(resolve(s)) for s in rows)
+    carpet = scenario_carpet(resolve(rows[0]), seed=3)
+    cache = ModelCache()
+    batch = run_pairs(rows, seeds=[0, 1, 2], carpet=carpet, cache=cache)
+    for i, s in enumerate(rows):
+        ref = pair_by_passes(resolve(s), seed=i, carpet=carpet, cache=cache)
+        peak = np.max(np.abs(ref.bdpd))
+        # [<= 1.4e-10 of the peak measured, as the pairs without lead-in]
+        assert np.max(np.abs(batch[i].bdpd - ref.bdpd)) <= 1e-9 * peak
+        assert np.max(np.abs(batch[i].bdpd_true - ref.bdpd_true)) <= 1e-12 * max(
+            np.max(np.abs(ref.bdpd_true)), 1e-3
+        )
+        assert batch[i].contact_lost == ref.contact_lost
+        # the lead-in is driven: without it the pass enters the record otherwise
+        s_off = {**s, "road": {**s["road"], "lead_in": 0.0}}
+        off = run_pairs([s_off], seeds=[i], carpet=carpet, cache=cache)[0]
+        assert np.max(np.abs(off.bdpd - ref.bdpd)) > 1e-6 * peak
+
+
+def test_run_pairs_fails_a_row_off_its_carpet_as_the_per_pass_path():
+    short = {"bridge": {"elements": 40, "modes": 20}, "road": {"approach": 20.0}}
+    carpet = scenario_carpet(resolve(short), seed=3)  # 20 m of approach
+    rows = [short, {**short, "road": {"approach": 30.0}}]
+    out = run_pairs(rows, seeds=[0, 1], carpet=carpet, errors=(ValueError,))
+    assert not isinstance(out[0], BaseException)
+    with pytest.raises(ValueError) as ref:
+        pair_by_passes(resolve(rows[1]), seed=1, carpet=carpet)
+    assert isinstance(out[1], ValueError) and str(out[1]) == str(ref.value)
+    assert "profile range" in str(out[1])
 
 
 @pytest.mark.parametrize(
