@@ -255,3 +255,24 @@ def test_cartesian_replicates_reuse_their_bridges():
     )
     assert resources.distinct_bridges(mc) is None
     assert few <= many < resources.evaluate_runtime(mc, plate, rows=600)
+
+
+def test_study_package_exports_survive_submodule_imports_and_stay_light():
+    """bdpd.study imports its submodules on first use: a gather or plot job does not
+    load the simulation core, and a function that shares its name with a submodule
+    (``gather``, ``summary``) stays the function whichever is imported first."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from bdpd.study import open_dataset\n"
+        "assert 'bdpd.scenario' not in sys.modules, 'gather imports the core'\n"
+        "import bdpd.study.gather, bdpd.study.analysis.summary\n"
+        "from bdpd.study import gather, summary\n"
+        "from bdpd.study.analysis import summary as s2\n"
+        "assert callable(gather) and callable(summary) and summary is s2\n"
+        "import bdpd.study as st\n"
+        "assert callable(st.gather) and callable(st.evaluate_rows)\n"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)

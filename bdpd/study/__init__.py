@@ -14,6 +14,10 @@ from __future__ import annotations
 
 import importlib
 
+# ``gather`` is both a submodule and a function: imported here, so that the function,
+# not the module, is the package's attribute whichever code imports the module first
+from bdpd.study.gather import check_finite, gather, open_dataset
+
 _WHERE = {
     "CartesianStudy": "bdpd.study.spec",
     "DESIGNS": "bdpd.study.spec",
@@ -28,19 +32,16 @@ _WHERE = {
     "StudyError": "bdpd.study.spec",
     "as_study": "bdpd.study.parse",
     "carpet_scenario": "bdpd.study.evaluate",
-    "check_finite": "bdpd.study.gather",
     "design_table": "bdpd.study.design",
     "detection_dataset": "bdpd.study.analysis.detection",
     "evaluate_detection_rows": "bdpd.study.evaluate",
     "evaluate_rows": "bdpd.study.evaluate",
     "factor_names": "bdpd.study.parse",
-    "gather": "bdpd.study.gather",
     "inverse_cdf": "bdpd.study.design",
     "ishigami": "bdpd.study.evaluate",
     "merge_scenario": "bdpd.study.parse",
     "n_chunks": "bdpd.study.parse",
     "n_evaluations": "bdpd.study.parse",
-    "open_dataset": "bdpd.study.gather",
     "pair_seed": "bdpd.study.seeds",
     "parse_study": "bdpd.study.parse",
     "sobol_indices": "bdpd.study.analysis.sobol",

@@ -8,10 +8,13 @@ from __future__ import annotations
 
 import importlib
 
+# ``summary`` is both a submodule and a function: imported here, so that the function,
+# not the module, is the package's attribute whichever code imports the module first
+from bdpd.study.analysis.summary import summary
+
 _WHERE = {
     "detection_dataset": "bdpd.study.analysis.detection",
     "sobol_indices": "bdpd.study.analysis.sobol",
-    "summary": "bdpd.study.analysis.summary",
 }
 
 __all__ = [
