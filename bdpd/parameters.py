@@ -632,9 +632,10 @@ WORKFLOW: tuple[Param, ...] = (
     ),
     Param(
         "chunk_size",
-        128,
-        "Design rows evaluated per job (coarse jobs amortise ~0.3 s of Snakemake and "
-        "import overhead per job).",
+        16384,
+        "Design rows evaluated per job (coarse jobs amortise the ~2 s of interpreter, "
+        "import and set-up of each job: at ~1 ms per beam pair, 16,384 rows keep it "
+        "near 10 % of the job).",
         kind="integer",
         low=1,
     ),

@@ -2,7 +2,7 @@
 # (D = 9, first order: 11,264 pairs), alone. Run from the repository root:
 #   python benchmarks/bench_workflow.py --configfile benchmarks/sobol_1024.yaml
 seed: 20161
-chunk_size: 1024
+chunk_size: 16384                   # the default of config/config.yaml
 
 defaults:
   bridge: {model: beam, span: 10.0, elements: 100, damping_ratio: 0.03}

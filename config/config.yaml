@@ -1,7 +1,7 @@
 # Default studies of `snakemake -j2 all`. Every key is documented in config/README.md
 # and in workflow/schemas/config.schema.yaml; unknown keys are rejected.
 seed: 20161
-chunk_size: 1024                    # rows per job: start-up (~0.3 s) small against the rows
+chunk_size: 16384                   # rows per job: start-up (~2 s) small against the rows (~1 ms each)
 
 defaults:
   bridge: {model: beam, span: 10.0, elements: 100, damping_ratio: 0.03}

@@ -17,11 +17,12 @@ properties:
     minimum: 1
     default: 20161
   chunk_size:
-    description: Design rows evaluated per job (coarse jobs amortise ~0.3 s of Snakemake and
-      import overhead per job).
+    description: 'Design rows evaluated per job (coarse jobs amortise the ~2 s of interpreter,
+      import and set-up of each job: at ~1 ms per beam pair, 16,384 rows keep it near 10 %
+      of the job).'
     type: integer
     minimum: 1
-    default: 128
+    default: 16384
   campaign:
     description: 'Manifest (YAML) of a campaign of recorded passes for the target `campaign`
       (--config campaign=path/manifest.yaml; README ''Analysing measured passes''); empty:
