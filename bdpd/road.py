@@ -71,6 +71,21 @@ DEFAULT_TRACK_SPACING = 0.05
 # --------------------------------------------------------------------------------------
 
 
+def _in_range(x, samples: np.ndarray) -> np.ndarray:
+    """``x`` [m] as a finite float array within the sampled range of ``samples``
+    (to 1e-9 of its length), else a ValueError naming the range."""
+    x = np.asarray(x, dtype=float)
+    _checks.finite_array("x", x, ndim=x.ndim)
+    lo, hi = samples[0], samples[-1]
+    tol = 1e-9 * (hi - lo)
+    if x.size and (x.min() < lo - tol or x.max() > hi + tol):
+        raise ValueError(
+            f"x must lie in the profile range [{lo:g}, {hi:g}] m, got values in "
+            f"[{x.min():g}, {x.max():g}] m"
+        )
+    return x
+
+
 @runtime_checkable
 class RoadProfile(Protocol):
     """A road profile: any object with ``elevation(x) -> r(x)``.
@@ -170,15 +185,7 @@ class SampledProfile:
         ValueError
             If ``x`` contains NaN/inf or positions outside the sampled range.
         """
-        x = np.asarray(x, dtype=float)
-        _checks.finite_array("x", x, ndim=x.ndim)
-        lo, hi = self._x[0], self._x[-1]
-        tol = 1e-9 * (hi - lo)
-        if x.size and (x.min() < lo - tol or x.max() > hi + tol):
-            raise ValueError(
-                f"x must lie in the profile range [{lo:g}, {hi:g}] m, got values in "
-                f"[{x.min():g}, {x.max():g}] m"
-            )
+        x = _in_range(x, self._x)
         return np.interp(x, self._x, self._z)
 
     def describe(self) -> dict:
@@ -613,15 +620,7 @@ class Carpet:
                 raise ValueError(
                     f"y must lie across the lane [{y0:g}, {y1:g}] m, got {v!r}"
                 )
-        x = np.asarray(x, dtype=float)
-        _checks.finite_array("x", x, ndim=x.ndim)
-        lo, hi = self._x[0], self._x[-1]
-        tol = 1e-9 * (hi - lo)
-        if x.size and (x.min() < lo - tol or x.max() > hi + tol):
-            raise ValueError(
-                f"x must lie in the profile range [{lo:g}, {hi:g}] m, got values in "
-                f"[{x.min():g}, {x.max():g}] m"
-            )
+        x = _in_range(x, self._x)
         ya = np.array(yv, dtype=float)
         j = np.clip(np.searchsorted(self._y, ya, side="right") - 1, 0, self._y.size - 2)
         t = ((ya - self._y[j]) / (self._y[j + 1] - self._y[j]))[:, None]

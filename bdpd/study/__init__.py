@@ -12,7 +12,7 @@ statistics). All randomness comes from named streams of the root seed
 
 from __future__ import annotations
 
-import importlib
+from bdpd._lazy import lazy_exports
 
 # ``gather`` is both a submodule and a function: imported here, so that the function,
 # not the module, is the package's attribute whichever code imports the module first
@@ -94,13 +94,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str):
-    if name not in _WHERE:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(_WHERE[name]), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *_WHERE})
+__getattr__, __dir__ = lazy_exports(__name__, _WHERE)

@@ -1,12 +1,12 @@
 """Analyses of gathered study samples: Sobol indices, per-level summaries, detection.
 
-Each analysis is imported on first use (PEP 562): a Sobol or summary job does not
-import the detection statistics and the simulation core they need.
+The detection statistics and the Sobol indices are imported on first use (PEP 562):
+a Sobol job does not import the detection statistics.
 """
 
 from __future__ import annotations
 
-import importlib
+from bdpd._lazy import lazy_exports
 
 # ``summary`` is both a submodule and a function: imported here, so that the function,
 # not the module, is the package's attribute whichever code imports the module first
@@ -24,13 +24,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str):
-    if name not in _WHERE:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(_WHERE[name]), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *_WHERE})
+__getattr__, __dir__ = lazy_exports(__name__, _WHERE)
