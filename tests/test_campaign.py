@@ -156,8 +156,15 @@ def _small_manifest(wander):
     reason="expensive (~minutes): BDPD_CAMPAIGN_KS=1, run by .ci/run",
 )
 def test_healthy_p_values_are_uniform():
-    """200 healthy campaigns from the example's process (own lead-ins, biases) get
-    p-values against 99 calibration campaigns that a KS test does not reject at 1 %."""
+    """200 healthy campaigns from the example's process (own lead-ins, biases) come
+    from the distribution of the calibration's simulated campaigns.
+
+    Two KS tests at 1 %: the 200 statistics against 99 calibration campaigns (two
+    samples: the calibration's own sampling error counts, which a one-sample test of
+    p-values computed against those same 99 values ignores — it rejected a correct
+    calibration at p = 0.003 after an unrelated change of the random roads), and their
+    p-values against 999 calibration campaigns, whose own sampling error is then
+    small enough for a one-sample test of uniformity."""
     m = _small_manifest(0.002)
     rng = np.random.default_rng(5)
     plans = [
@@ -178,17 +185,19 @@ def test_healthy_p_values_are_uniform():
         )
         observed.append(ps)
     first = C.analyse_passes(observed[0], m)
-    cal = H.calibrate(m, first, observed[0], 99)
-    p = [
-        H.p_value(
-            float(C.analyse_passes(ps, m).indicators["bdpd_peak"][1]),
-            cal.simulated[:, 1],
-        )
-        for ps in observed
+    stats = [
+        float(C.analyse_passes(ps, m).indicators["bdpd_peak"][1]) for ps in observed
     ]
-    ks = scipy.stats.kstest(p, "uniform")
-    print(f"KS over 200 healthy campaigns: D = {ks.statistic:.3f}, p = {ks.pvalue:.3f}")
-    assert ks.pvalue > 0.01
+    cal = H.calibrate(m, first, observed[0], 99)
+    two = scipy.stats.ks_2samp(stats, cal.simulated[:, 1])
+    many = H.calibrate(m, first, observed[0], 999).simulated[:, 1]
+    ks = scipy.stats.kstest([H.p_value(v, many) for v in stats], "uniform")
+    print(
+        f"KS, 200 healthy campaigns vs 99 calibration campaigns: D = {two.statistic:.3f}"
+        f", p = {two.pvalue:.3f}; their p-values vs 999: D = {ks.statistic:.3f}, "
+        f"p = {ks.pvalue:.3f}"
+    )
+    assert two.pvalue > 0.01 and ks.pvalue > 0.01
 
 
 @pytest.mark.skipif(
