@@ -671,7 +671,8 @@ class ModelCache:
 
 
 def _path_keywords(s: Mapping) -> dict:
-    """The kinematics keywords of :func:`bdpd.vbi.batch.modal_path` of a scenario."""
+    """The kinematics keywords of a scenario's passes (:func:`bdpd.vbi.crossing`,
+    :func:`bdpd.vbi.axle_crossing`, :func:`bdpd.vbi.batch.modal_path`)."""
     return {
         "speed": s["vehicle"]["speed"],
         "approach": s["road"]["approach"],
@@ -920,25 +921,8 @@ def build_crossing(
     if bridge is None:
         bridge = build_bridge(s, damaged=damaged)
     if axle_spacing is not None:
-        return axle_crossing(
-            bridge,
-            axle_spacing,
-            speed=s["vehicle"]["speed"],
-            approach=s["road"]["approach"],
-            dt=s["measurement"]["dt"],
-            track=track,
-            acceleration=s["vehicle"]["acceleration"],
-            exit=s["road"]["exit"],
-        )
-    return crossing(
-        bridge,
-        speed=s["vehicle"]["speed"],
-        approach=s["road"]["approach"],
-        dt=s["measurement"]["dt"],
-        track=track,
-        acceleration=s["vehicle"]["acceleration"],
-        exit=s["road"]["exit"],
-    )
+        return axle_crossing(bridge, axle_spacing, **_path_keywords(s), track=track)
+    return crossing(bridge, **_path_keywords(s), track=track)
 
 
 def scenario_carpet(s: Mapping, *, seed) -> Carpet | None:

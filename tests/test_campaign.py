@@ -188,9 +188,10 @@ def test_healthy_p_values_are_uniform():
     stats = [
         float(C.analyse_passes(ps, m).indicators["bdpd_peak"][1]) for ps in observed
     ]
-    cal = H.calibrate(m, first, observed[0], 99)
-    two = scipy.stats.ks_2samp(stats, cal.simulated[:, 1])
+    # campaign j of a calibration is seeded by child j of its seed, so the first 99
+    # of 999 are the calibration with 99
     many = H.calibrate(m, first, observed[0], 999).simulated[:, 1]
+    two = scipy.stats.ks_2samp(stats, many[:99])
     ks = scipy.stats.kstest([H.p_value(v, many) for v in stats], "uniform")
     print(
         f"KS, 200 healthy campaigns vs 99 calibration campaigns: D = {two.statistic:.3f}"

@@ -144,6 +144,8 @@ class UnitCosts(NamedTuple):
     """Memory of one cached bridge crossing [MB]."""
     steps: float
     """Time steps of a pass."""
+    model: str
+    """The bridge model, ``beam`` or ``plate``."""
 
 
 def unit_costs(study: Study, defaults: Mapping) -> UnitCosts:
@@ -167,7 +169,7 @@ def unit_costs(study: Study, defaults: Mapping) -> UnitCosts:
         crossing_mb = PLATE_CROSSING_MB * size * max(1.0, steps / REF_STEPS)
         path_s = 2 * PLATE_PATH_S * size / 0.2 * on_bridge / 400
     return UnitCosts(
-        PAIR_S * steps / REF_STEPS + path_s, crossing_s, crossing_mb, steps
+        PAIR_S * steps / REF_STEPS + path_s, crossing_s, crossing_mb, steps, model
     )
 
 
@@ -179,26 +181,26 @@ def evaluation_cost(study: StudyLike, defaults: Mapping) -> EvaluationCost:
     unit = unit_costs(study, defaults)
     if isinstance(study, DetectionStudy):
         # crossings for each depth and the signature, then campaigns of passes
-        setup = (len(study.depths) + 2) * unit.crossing_s
-        per_row = DETECTION_PASS_FRACTION * unit.pair_s * max(study.passes)
-    else:
-        model = resolve(study_scenario(defaults, study))["bridge"]["model"]
-        setup = 2 * unit.crossing_s
-        varied = {p for p in study.factor_names() if p.startswith(CROSSING_KEYS)}
-        if model == "beam" and varied == {"damage.depth"}:
-            # a new depth of one crack: from the crack's family, prepared once
-            setup += CRACK_FAMILY_S
-            bridge = CRACKED_BEAM_S * unit.crossing_s / CROSSING_S["beam"]
-        else:
-            bridge = crossings_rebuilt(study, model) * unit.crossing_s
         return EvaluationCost(
-            JOB_START_S + setup,
-            unit.pair_s + bridge,
+            JOB_START_S + (len(study.depths) + 2) * unit.crossing_s,
+            DETECTION_PASS_FRACTION * unit.pair_s * max(study.passes),
             _job_mb(unit),
-            bridge_s=bridge,
-            designs=distinct_bridges(study),
         )
-    return EvaluationCost(JOB_START_S + setup, per_row, _job_mb(unit))
+    setup = 2 * unit.crossing_s
+    varied = {p for p in study.factor_names() if p.startswith(CROSSING_KEYS)}
+    if unit.model == "beam" and varied == {"damage.depth"}:
+        # a new depth of one crack: from the crack's family, prepared once
+        setup += CRACK_FAMILY_S
+        bridge = CRACKED_BEAM_S * unit.crossing_s / CROSSING_S["beam"]
+    else:
+        bridge = crossings_rebuilt(study, unit.model) * unit.crossing_s
+    return EvaluationCost(
+        JOB_START_S + setup,
+        unit.pair_s + bridge,
+        _job_mb(unit),
+        bridge_s=bridge,
+        designs=distinct_bridges(study),
+    )
 
 
 def _job_mb(unit: UnitCosts) -> float:
